@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.16)
+project(predikcs VERSION 0.1.0 LANGUAGES C CXX)
+
+# The front door is the Makefile; this is the build it drives. `make` (in the top folder) builds
+# everything, and every program an issue names ends up in build/bin/.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(PKS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PKS_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+
+# The shared facts (URDFs, recordings) live beside the repository, never inside it.
+get_filename_component(PKS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+set(PKS_SHARED_DIR "${PKS_SHARED_DIR}" CACHE PATH "Folder with the shared URDFs, recordings and paper")
+find_program(PKS_PYTHON /usr/bin/python3 NO_DEFAULT_PATH)
+if(NOT PKS_PYTHON)
+  message(FATAL_ERROR "/usr/bin/python3 (Debian's python3) is required")
+endif()
+
+# Bit-identical results across builds and targets need no FMA contraction (see docs/design.md).
+set(PKS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wpedantic)
+set(PKS_FP_FLAGS -ffp-contract=off -fno-math-errno)
+# Code in core/ and capi/ may not throw, use RTTI or allocate.
+set(PKS_FREESTANDING_FLAGS -fno-exceptions -fno-rtti)
+
+if(PKS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+enable_testing()
+include(cmake/PksTesting.cmake)
+
+add_subdirectory(robots)
+add_subdirectory(core)
+add_subdirectory(tools)
+add_subdirectory(tests)

@@ -1,0 +1,33 @@
+#include "pks/kinematics.hpp"
+
+#include <cmath>
+
+namespace pks {
+
+double wrap_angle(double x) { return std::remainder(x, kTwoPi); }
+
+double joint_difference(double a, double b, JointType type) {
+  const double d = a - b;
+  return type == JointType::kContinuous ? wrap_angle(d) : d;
+}
+
+double quaternion_angle(const Quat& a, const Quat& b) {
+  const Quat d = a.conjugate() * b;
+  const double v = d.vec().norm();
+  const double w = std::fabs(d.w());
+  return 2.0 * std::atan2(v, w);
+}
+
+double pose_distance(const Vec3& p1, const Quat& r1, const Vec3& p2, const Quat& r2) {
+  return kPoseDistanceLinearWeight * (p1 - p2).norm() +
+         kPoseDistanceAngularWeight * quaternion_angle(r1, r2);
+}
+
+Quat quaternion_from_rotation(const Mat3& R) {
+  Quat q(R);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  return q;
+}
+
+}  // namespace pks

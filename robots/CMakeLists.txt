@@ -1,0 +1,1 @@
+# Replaced by the generator's build (robots/urdf2cpp.py).
