@@ -2,6 +2,7 @@
 # tests/core/check_symbols.sh on the built objects and by tests/core/test_no_malloc).
 add_library(pks_core STATIC
   src/kinematics.cpp
+  src/instantiate.cpp
 )
 target_include_directories(pks_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pks_core PUBLIC Eigen3::Eigen)

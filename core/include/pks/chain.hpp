@@ -1,0 +1,116 @@
+// The configured robot chain: the generated kinematics plus the (possibly narrowed) limits, and
+// one evaluation of everything a control law needs at a joint vector.
+#pragma once
+
+#include <cmath>
+
+#include "pks/params.hpp"
+#include "pks/plant.hpp"
+#include "pks/pose.hpp"
+#include "pks/robot_model.hpp"
+
+namespace pks {
+
+// FK, Jacobian, its factored right inverse and the manipulability at one q.
+template <int N>
+struct ChainEval {
+  Pose pose;
+  Jacobian<N> J;
+  PseudoInverse<N> P;
+  double m = 0.0;        // sqrt(det(J J^T)), undamped
+  double lambda2 = 0.0;  // damping used in P (0 away from singularities)
+};
+
+template <int N>
+class Chain {
+ public:
+  // Copies the model's limits. Returns false when the model's dof is not N.
+  bool init(const RobotModel* model) {
+    if (model == nullptr || model->dof != N) return false;
+    model_ = model;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      lower_[j] = model->lower[j];
+      upper_[j] = model->upper[j];
+      velocity_[j] = model->velocity[j];
+      types_[j] = model->joint_types[j];
+    }
+    return true;
+  }
+  const RobotModel* model() const { return model_; }
+  double* lower() { return lower_; }
+  double* upper() { return upper_; }
+  double* velocity() { return velocity_; }
+  const double* lower() const { return lower_; }
+  const double* upper() const { return upper_; }
+  const double* velocity() const { return velocity_; }
+  const JointType* types() const { return types_; }
+  bool bounded(int j) const { return types_[j] != JointType::kContinuous; }
+
+  PlantLimits plant_limits(double accel, double substep) const {
+    return PlantLimits{lower_, upper_, velocity_, types_, accel, substep};
+  }
+
+  // FK + J only. Cost: one generated fk_jacobian call.
+  void kinematics(const VecN<N>& q, Pose* pose, Jacobian<N>* J) const {
+    double rot[9];
+    model_->fk_jacobian(q.data(), pose->p.data(), rot, J->data());
+    pose->R = Eigen::Map<const Mat3>(rot);
+  }
+
+  // FK, J, and a factored right inverse with Nakamura-Hanafusa damping: lambda^2 =
+  // damping_max^2 (1 - m/m0)^2 below the manipulability threshold m0, else 0.
+  // Cost: fk_jacobian + one or two 6x6 factorizations (the second only below m0).
+  void evaluate(const VecN<N>& q, double damping_max, double m0, ChainEval<N>* out) const {
+    kinematics(q, &out->pose, &out->J);
+    out->P.factor(out->J, 0.0);
+    out->m = out->P.manipulability();
+    out->lambda2 = 0.0;
+    if (!(out->m >= m0) && damping_max > 0.0) {
+      const double r = m0 > 0.0 ? 1.0 - out->m / m0 : 1.0;
+      out->lambda2 = damping_max * damping_max * r * r;
+      out->P.factor(out->J, out->lambda2);
+    }
+  }
+
+  // Number of bounded joints within `zone` of a limit (R3 of eq. 16).
+  int near_limit_count(const VecN<N>& q, double zone) const {
+    int n = 0;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (!bounded(j)) continue;
+      if (upper_[j] - q(j) < zone || q(j) - lower_[j] < zone) ++n;
+    }
+    return n;
+  }
+
+  // q* - q with continuous joints wrapped (the z of eq. 9 before the gain).
+  VecN<N> difference(const VecN<N>& a, const VecN<N>& b) const {
+    VecN<N> d;
+    for (int j = 0; j < N; ++j) d(j) = joint_difference(a(j), b(j), types_[j]);  // bound: N
+    return d;
+  }
+  double distance(const VecN<N>& a, const VecN<N>& b) const { return difference(a, b).norm(); }
+
+ private:
+  const RobotModel* model_ = nullptr;
+  double lower_[N] = {};
+  double upper_[N] = {};
+  double velocity_[N] = {};
+  JointType types_[N] = {};
+};
+
+// The reward of eqs. 14-17 for one transition (s_i, qdot_i, u_i) -> s_{i+1}:
+//   w1 * (|dp|^2 + theta^2)(pose reached, pose_i moved by u_i over dt) + w2 * m(q_{i+1})
+//   + w3 * #(bounded joints within the zone of a limit at q_{i+1}) [+ w_acc |qdot - v_prev|^2].
+// R2 and R3 are taken at the plant's next state, which the next rollout step evaluates anyway;
+// see docs/algorithms.md ("Deviations") for why this equals the paper's q_t + dt qdot except at
+// clamped limits.
+template <int N>
+double transition_reward(const Chain<N>& chain, const RewardWeights& w, const Pose& from,
+                         const Vec6& u, double dt, const ChainEval<N>& next,
+                         const VecN<N>& q_next) {
+  const Pose ideal = apply_twist(from, u, dt);
+  return w.distance * pose_sq_distance(next.pose, ideal) + w.manipulability * next.m +
+         w.joint_limit * static_cast<double>(chain.near_limit_count(q_next, w.limit_zone));
+}
+
+}  // namespace pks

@@ -1,0 +1,285 @@
+// One controller interface for every algorithm, chosen at init: min-norm (eq. 1), damped least
+// squares, gradient projection (eq. 2), PrediKCT (section 3) and PrediKCS (section 4).
+//
+// Per cycle, step() runs the fast path (the newest twist into joint velocities with the current
+// nullspace target: one FK+J, one factorization, two solves) and then, for PrediKCS, spends the
+// rest of the budget on search. search() alone spends idle time. Every output passes the same
+// guards: finite, within the velocity limits, never driving a bounded joint past its limit
+// within one period, zero when the twist is zero, and ramped to rest when it is stale.
+#pragma once
+
+#include <cstdint>
+
+#include "pks/params.hpp"
+#include "pks/predikcs.hpp"
+#include "pks/predikct.hpp"
+
+namespace pks {
+
+enum class CoreStatus : int {
+  kOk = 0,
+  kInvalidParameter = -1,      // a parameter is NaN, non-positive where it must be, out of range
+  kConfigExceedsProfile = -2,  // the parameters need more than the profile's capacity
+  kRobotMismatch = -3,         // the robot's dof is not the profile's
+};
+
+// Output flags (bit mask).
+enum : std::uint32_t {
+  kFlagSaturated = 1u << 0,      // a velocity or position guard changed the law's output
+  kFlagNearSingular = 1u << 1,   // damping was active (manipulability below threshold)
+  kFlagStale = 1u << 2,          // the twist is older than the timeout: ramping to rest
+  kFlagZeroTwist = 1u << 3,      // the operator commands nothing: output zero
+  kFlagNoTarget = 1u << 4,       // PrediKCS has no arm yet: min-norm with no nullspace term
+  kFlagOutsideLimits = 1u << 5,  // a bounded joint is outside its range: only motion back
+  kFlagAccelLimited = 1u << 6,   // the optional output acceleration limit acted
+};
+
+// A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
+struct Budget {
+  std::int64_t steps = 0;
+  std::int64_t deadline_ns = 0;
+  std::int64_t (*now_ns)(void* ctx) = nullptr;
+  void* clock_ctx = nullptr;
+};
+
+template <int N>
+struct StepInput {
+  VecN<N> q;            // measured joint positions
+  VecN<N> v;            // measured joint velocities (or the last output, when not measured)
+  Vec6 twist;           // operator twist, root frame, m/s and rad/s
+  double twist_time_s;  // when the twist was issued
+  double now_s;         // now
+  bool gripper_event;   // a gripper command happened since the last step (resets the belief)
+};
+
+template <int N>
+struct StepOutput {
+  VecN<N> qdot = VecN<N>::Zero();
+  VecN<N> target = VecN<N>::Zero();  // nullspace target q* in use (PrediKCS), else q
+  std::uint32_t flags = 0;
+  double manipulability = 0.0;
+  std::int64_t search_units = 0;     // units spent by this call
+};
+
+template <class Profile>
+class Controller {
+ public:
+  static constexpr int N = Profile::kDof;
+  using Vec = VecN<N>;
+  using OpModel = OperatorModel<Profile::kMaxGoals>;
+
+  static CoreStatus validate(const Params& p) {
+    const double pos[] = {p.period_s, p.accel_limit, p.plant_substep_s, p.dt, p.tree_window_s,
+                          p.tree_accel_limit, p.stale_timeout_s, p.goal_dt};
+    for (double x : pos)  // bound: 8
+      if (!(x > 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
+    const double nonneg[] = {p.damping_max, p.damping_manip_threshold, p.damping, p.h, p.tau,
+                             p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
+                             p.voo_sigma_frac, p.align_threshold, p.gradient_gain,
+                             p.reward.limit_zone, p.tree_reward.limit_zone};
+    for (double x : nonneg)  // bound: 14
+      if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
+    const double unit[] = {p.w, p.gamma, p.tree_gamma};
+    for (double x : unit)  // bound: 3
+      if (!(x >= 0.0 && x <= 1.0)) return CoreStatus::kInvalidParameter;
+    const double any[] = {p.reward.distance, p.reward.manipulability, p.reward.joint_limit,
+                          p.reward.acceleration, p.tree_reward.distance,
+                          p.tree_reward.manipulability, p.tree_reward.joint_limit,
+                          p.tree_reward.acceleration};
+    for (double x : any)  // bound: 8
+      if (!std::isfinite(x)) return CoreStatus::kInvalidParameter;
+    if (p.plant_substep_s > p.dt || static_cast<int>(p.algorithm) < 0 ||
+        static_cast<int>(p.algorithm) > 4)
+      return CoreStatus::kInvalidParameter;
+    if (p.algorithm == Algorithm::kPrediKCS && !PrediKCS<Profile>::fits(p))
+      return CoreStatus::kConfigExceedsProfile;
+    if (p.algorithm == Algorithm::kPrediKCT && !PrediKCT<Profile>::fits(p))
+      return CoreStatus::kConfigExceedsProfile;
+    return CoreStatus::kOk;
+  }
+
+  // Initialises in place. Cost: O(kMaxArms) to clear the window.
+  CoreStatus init(const Params& p, const RobotModel* robot) {
+    const CoreStatus st = validate(p);
+    if (st != CoreStatus::kOk) return st;
+    if (!chain_.init(robot)) return CoreStatus::kRobotMismatch;
+    p_ = p;
+    rng_.reseed(p.seed);
+    op_.configure(p);
+    op_.reset_commands();
+    configure_algorithms();
+    last_qdot_.setZero();
+    return CoreStatus::kOk;
+  }
+
+  // Narrows a joint's limits (never widens them: the URDF's range is the hard bound). Call
+  // before the first step. Returns false for an invalid request.
+  bool narrow_limits(int j, double lower, double upper, double velocity) {
+    if (j < 0 || j >= N || !(lower <= upper) || !(velocity > 0.0)) return false;
+    const RobotModel* m = chain_.model();
+    if (lower < m->lower[j] || upper > m->upper[j] || velocity > m->velocity[j]) return false;
+    chain_.lower()[j] = lower;
+    chain_.upper()[j] = upper;
+    chain_.velocity()[j] = velocity;
+    configure_algorithms();
+    return true;
+  }
+
+  OpModel& operator_model() { return op_; }
+  const OpModel& operator_model() const { return op_; }
+  const Chain<N>& chain() const { return chain_; }
+  const Params& params() const { return p_; }
+  const PrediKCS<Profile>& predikcs() const { return kcs_; }
+  const PrediKCT<Profile>& predikct() const { return kct_; }
+  Rng& rng() { return rng_; }
+
+  // One control cycle. Inputs must be finite and validated by the caller (the C ABI does).
+  // Cost: the fast path (one evaluate + two solves; PrediKCT: one tree) plus at most
+  // budget.steps search units, each bounded (docs/algorithms.md gives the worst case).
+  void step(const StepInput<N>& in, const Budget& budget, StepOutput<N>* out) {
+    out->flags = 0;
+    out->search_units = 0;
+    if (in.gripper_event) op_.reset_belief();
+    const bool stale = !(in.now_s - in.twist_time_s <= p_.stale_timeout_s);
+    const bool zero = !(in.twist.squaredNorm() > 0.0);
+
+    ChainEval<N> ev;
+    chain_.evaluate(in.q, p_.damping_max, p_.damping_manip_threshold, &ev);
+    out->manipulability = ev.m;
+    if (!stale && !zero) op_.observe(ev.pose, in.twist);
+
+    Vec qdot = Vec::Zero();
+    out->target = in.q;
+    if (stale) {
+      out->flags |= kFlagStale;
+      // Ramp to rest within the acceleration limit, nullspace motion included.
+      const double dv = p_.accel_limit * p_.period_s;
+      for (int j = 0; j < N; ++j)  // bound: N joints
+        qdot(j) = plant_detail::clampd(0.0, last_qdot_(j) - dv, last_qdot_(j) + dv);
+    } else if (zero) {
+      out->flags |= kFlagZeroTwist;  // no nullspace drift when the operator stops
+    } else {
+      qdot = fast_path(in, ev, out);
+    }
+    if (ev.lambda2 > 0.0) out->flags |= kFlagNearSingular;
+    guard(in.q, &qdot, out);
+    last_qdot_ = qdot;
+    out->qdot = qdot;
+
+    if (p_.algorithm == Algorithm::kPrediKCS) {
+      kcs_.begin_cycle(in.now_s, in.q, in.v, &op_);
+      out->search_units = run_search(budget);
+    }
+  }
+
+  // Idle-time search (PrediKCS only; other algorithms return 0). Cost: at most budget.steps
+  // units.
+  std::int64_t search(const Budget& budget) {
+    if (p_.algorithm != Algorithm::kPrediKCS) return 0;
+    return run_search(budget);
+  }
+
+  // Forgets the search window, the tree's memory and the commands (not goals, not parameters).
+  void reset() {
+    kcs_.reset();
+    kct_.reset();
+    op_.reset_commands();
+    op_.reset_belief();
+    last_qdot_.setZero();
+  }
+
+ private:
+  void configure_algorithms() {
+    if (p_.algorithm == Algorithm::kPrediKCS) kcs_.init(p_, &chain_);
+    if (p_.algorithm == Algorithm::kPrediKCT) kct_.init(p_, &chain_);
+  }
+
+  std::int64_t run_search(const Budget& b) {
+    if (b.now_ns == nullptr) return kcs_.search(b.steps, &rng_, [] { return false; });
+    return kcs_.search(b.steps, &rng_,
+                       [&b] { return b.now_ns(b.clock_ctx) >= b.deadline_ns; });
+  }
+
+  Vec fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out) {
+    switch (p_.algorithm) {
+      case Algorithm::kMinNorm:
+        return ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
+      case Algorithm::kDamped: {
+        ev.P.factor(ev.J, p_.damping * p_.damping);
+        return ev.P.solve(in.twist);
+      }
+      case Algorithm::kGradientProjection: {
+        const Vec g = manipulability_gradient<N>(ev.J, chain_.types());
+        return ev.P.solve(in.twist) + ev.P.project_nullspace(p_.gradient_gain * g);  // eq. 2
+      }
+      case Algorithm::kPrediKCT:
+        return kct_.decide(in.q, in.v, in.twist, op_, &rng_);
+      case Algorithm::kPrediKCS: {
+        Vec target;
+        if (!kcs_.best(&target, nullptr)) {
+          out->flags |= kFlagNoTarget;
+          return ev.P.solve(in.twist);
+        }
+        out->target = target;
+        const Vec z = p_.alpha * chain_.difference(target, in.q);  // eq. 9
+        return ev.P.solve(in.twist) + ev.P.project_nullspace(z);   // eq. 10
+      }
+    }
+    return Vec::Zero();
+  }
+
+  // The output guarantees. Boxes are intersected so that the safety ones win: the optional
+  // acceleration box first, then velocity and position boxes (which always contain 0).
+  void guard(const Vec& q, Vec* qdot, StepOutput<N>* out) const {
+    Vec& v = *qdot;
+    for (int j = 0; j < N; ++j)  // bound: N joints
+      if (!std::isfinite(v(j))) {
+        v.setZero();
+        out->flags |= kFlagSaturated;
+        break;
+      }
+    if (p_.limit_output_accel) {
+      const double dv = p_.accel_limit * p_.period_s;
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        const double c = plant_detail::clampd(v(j), last_qdot_(j) - dv, last_qdot_(j) + dv);
+        if (c != v(j)) out->flags |= kFlagAccelLimited;
+        v(j) = c;
+      }
+    }
+    if (p_.clamp == ClampMode::kScale) {
+      double s = 1.0;
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        const double r = std::fabs(v(j)) / chain_.velocity()[j];
+        if (r > s) s = r;
+      }
+      if (s > 1.0) {
+        v /= s;
+        out->flags |= kFlagSaturated;
+      }
+    }
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      double lo = -chain_.velocity()[j], hi = chain_.velocity()[j];
+      if (chain_.bounded(j)) {
+        const double plo = (chain_.lower()[j] - q(j)) / p_.period_s;
+        const double phi = (chain_.upper()[j] - q(j)) / p_.period_s;
+        if (plo > 0.0 || phi < 0.0) out->flags |= kFlagOutsideLimits;
+        // Outside the range only motion back toward it is allowed (the box keeps 0).
+        hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, hi);
+        lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, lo, 0.0);
+      }
+      const double c = plant_detail::clampd(v(j), lo, hi);
+      if (c != v(j)) out->flags |= kFlagSaturated;
+      v(j) = c;
+    }
+  }
+
+  Params p_;
+  Chain<N> chain_;
+  Rng rng_;
+  OpModel op_;
+  PrediKCS<Profile> kcs_;
+  PrediKCT<Profile> kct_;
+  Vec last_qdot_ = Vec::Zero();
+};
+
+}  // namespace pks

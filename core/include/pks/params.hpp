@@ -1,0 +1,153 @@
+// Run-time parameters of every controller, the compile-time profiles that bound them, and the
+// presets of the paper and of the authors' on-robot code.
+#pragma once
+
+#include <cstdint>
+
+namespace pks {
+
+// ---------------------------------------------------------------------------------------------
+// Profiles: every capacity is a compile-time constant. Parameters that need more are refused at
+// init (Status::kConfigExceedsProfile), never truncated.
+struct ProfileDesktop {
+  static constexpr int kDof = 7;
+  static constexpr int kMaxArms = 1024;     // arms alive in the rolling window
+  static constexpr int kMaxRollouts = 16;   // k, rollouts per arm
+  static constexpr int kMaxSteps = 24;      // rewards stored per rollout: ceil((tau+h)/dt) + 1
+  static constexpr int kMaxAlignStates = 8; // predicted q stored for alignment: round(tau/dt) + 2
+  static constexpr int kMaxGoals = 8;
+  static constexpr int kMaxTreeDepth = 4;   // PrediKCT motion-candidate layers
+  static constexpr int kMaxBranchQ = 3;     // PrediKCT |Q|
+  static constexpr int kMaxBranchU = 2;     // PrediKCT |U|
+  static constexpr const char* kName = "desktop";
+};
+
+struct ProfileMcu {
+  static constexpr int kDof = 7;
+  static constexpr int kMaxArms = 24;
+  static constexpr int kMaxRollouts = 7;
+  static constexpr int kMaxSteps = 16;
+  static constexpr int kMaxAlignStates = 5;
+  static constexpr int kMaxGoals = 4;
+  static constexpr int kMaxTreeDepth = 3;
+  static constexpr int kMaxBranchQ = 3;
+  static constexpr int kMaxBranchU = 2;
+  static constexpr const char* kName = "mcu";
+};
+
+// ---------------------------------------------------------------------------------------------
+enum class Algorithm : int {
+  kMinNorm = 0,             // eq. 1, the paper's Min Vel
+  kDamped = 1,              // damped least squares
+  kGradientProjection = 2,  // eq. 2 with z = k * grad m (Yoshikawa manipulability)
+  kPrediKCT = 3,            // section 3
+  kPrediKCS = 4,            // section 4
+};
+
+enum class ClampMode : int {
+  kPerJoint = 0,  // clamp each joint to its limit (what the original does; bends the direction)
+  kScale = 1,     // scale the whole vector so the worst joint sits at its limit (keeps direction)
+};
+
+enum class OperatorModelKind : int {
+  kGoal = 0,  // section 4.2: goal inference and goal-directed commands
+  kLine = 1,  // the operator keeps the current twist, with noise
+};
+
+struct RewardWeights {
+  double distance = -50.0;       // w1 (eq. 17) on R1, |dp|^2 + theta^2 (eq. 14)
+  double manipulability = 5.0;   // w2 on R2, sqrt(det(J J^T)) (eq. 15)
+  double joint_limit = -0.5;     // w3 on R3, joints within limit_zone of a limit (eq. 16)
+  double acceleration = 0.0;     // PrediKCT only: |qdot - qdot_prev|^2
+  double limit_zone = 0.1;       // epsilon of eq. 16, rad
+};
+
+struct Params {
+  Algorithm algorithm = Algorithm::kPrediKCS;
+  std::uint64_t seed = 1;
+
+  // Plant and output --------------------------------------------------------------------------
+  double period_s = 0.1;          // control period the output velocity is held for
+  double accel_limit = 4.0;       // rad/s^2, in the rollout plant and the optional output limit
+  bool limit_output_accel = false;
+  ClampMode clamp = ClampMode::kPerJoint;
+  double plant_substep_s = 0.01;  // Euler substep of the rollout plant model
+  // Damping near singularities (all controllers): lambda^2 = damping_max^2 (1 - m/m0)^2 when the
+  // manipulability m is below m0 (Nakamura & Hanafusa's rule), else 0.
+  double damping_max = 0.05;
+  double damping_manip_threshold = 0.01;  // m0
+  double damping = 0.05;                   // fixed lambda of the damped least squares baseline
+  double gradient_gain = 1.0;              // k of the gradient projection baseline
+  double stale_timeout_s = 0.25;
+
+  // Nullspace law (eqs. 9-10) ---------------------------------------------------------------
+  double alpha = 0.2;
+
+  // PrediKCS -----------------------------------------------------------------------------------
+  double dt = 1.0;       // rollout step, s
+  double h = 11.0;       // horizon, s
+  double tau = 3.0;      // rolling window, s
+  double w = 0.5;        // VOO probability of a uniform sample
+  double gamma = 0.95;   // discount (eq. 12)
+  int k = 7;             // rollouts per arm (eq. 11)
+  int voo_tries = 10;    // Gaussian samples tried for the best arm's Voronoi cell
+  double voo_sigma_frac = 0.1;  // variance of those samples as a fraction of the joint range
+  double align_threshold = 0.5; // rad, Euclidean, continuous joints wrapped (discard rule)
+  RewardWeights reward = {};
+
+  // Operator model -----------------------------------------------------------------------------
+  OperatorModelKind op_model = OperatorModelKind::kGoal;
+  double op_noise_frac = 0.1;   // per-component sigma as a fraction of |u*_i| (section 4.2.2)
+  double op_min_speed = 0.0;    // floor of the predicted command magnitude
+  double goal_dt = 1.0;         // s, the twist is applied this long for goal inference (eq. 18)
+  double line_noise = 0.1;      // per-component sigma of the line model
+
+  // PrediKCT -----------------------------------------------------------------------------------
+  int tree_depth = 4;
+  int branch_q = 3;
+  int branch_u = 2;
+  double tree_window_s = 0.7;   // the tree spans this; each layer lasts window / depth
+  double tree_gamma = 0.9;
+  double tree_accel_limit = 25.0;
+  RewardWeights tree_reward = {-50.0, 500.0, -2.0, -1.0, 0.25};
+};
+
+// Presets ---------------------------------------------------------------------------------------
+enum class Preset : int {
+  kMinNorm = 0,
+  kDamped = 1,
+  kGradientProjection = 2,
+  kPrediKCT = 3,
+  kPrediKCSShort = 4,   // paper section 4.3: dt 1.0, h 0.0, tau 0.1, w 0.8
+  kPrediKCSLong = 5,    // paper section 4.3: dt 1.0, h 11.0, tau 3.0, w 0.5
+  kPrediKCSOnRobot = 6, // authors' launch parameters: h 12, tau 3, w 0.5, k 7, alpha 0.2
+};
+
+inline Params preset_params(Preset p) {
+  Params out;
+  switch (p) {
+    case Preset::kMinNorm: out.algorithm = Algorithm::kMinNorm; break;
+    case Preset::kDamped: out.algorithm = Algorithm::kDamped; break;
+    case Preset::kGradientProjection: out.algorithm = Algorithm::kGradientProjection; break;
+    case Preset::kPrediKCT:
+      out.algorithm = Algorithm::kPrediKCT;
+      out.op_model = OperatorModelKind::kLine;
+      break;
+    case Preset::kPrediKCSShort:
+      out.algorithm = Algorithm::kPrediKCS;
+      out.dt = 1.0; out.h = 0.0; out.tau = 0.1; out.w = 0.8;
+      break;
+    case Preset::kPrediKCSLong:
+      out.algorithm = Algorithm::kPrediKCS;
+      out.dt = 1.0; out.h = 11.0; out.tau = 3.0; out.w = 0.5;
+      break;
+    case Preset::kPrediKCSOnRobot:
+      out.algorithm = Algorithm::kPrediKCS;
+      out.dt = 1.0; out.h = 12.0; out.tau = 3.0; out.w = 0.5; out.k = 7; out.alpha = 0.2;
+      out.op_min_speed = 0.1;
+      break;
+  }
+  return out;
+}
+
+}  // namespace pks

@@ -1,0 +1,478 @@
+// PrediKCS (section 4): a continuous-bandit search over nullspace targets q* (eq. 9) with
+// Voronoi Optimistic Optimization (4.1.2), k Monte Carlo rollouts per arm (eq. 11) scored by
+// their discounted return (eq. 12), a rolling window of tau seconds of arms (4.1.1) reused by
+// temporal alignment (eq. 13) and importance sampling (eq. 21).
+//
+// The search is resumable and spends its budget in units: one unit is one rollout step, one
+// re-evaluation of a stored arm, or one VOO draw of a new arm. Between units the caller may
+// check a deadline. Capacities come from the Profile; nothing is allocated.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "pks/chain.hpp"
+#include "pks/operator_model.hpp"
+
+namespace pks {
+
+struct SearchStats {
+  std::uint64_t rollout_steps = 0;   // every rollout step ever taken
+  std::uint64_t rollouts = 0;        // completed rollouts
+  std::uint64_t arms_completed = 0;  // arms whose k rollouts finished
+  std::uint64_t arms_dropped = 0;    // arms whose rollouts all failed alignment
+  std::uint64_t arms_expired = 0;    // arms older than tau
+  std::uint64_t reevaluations = 0;   // arms re-scored at a newer state
+  std::uint64_t voo_uniform = 0, voo_gaussian = 0, voo_cell_misses = 0;
+};
+
+template <class Profile>
+class PrediKCS {
+ public:
+  static constexpr int N = Profile::kDof;
+  using Vec = VecN<N>;
+  using OpModel = OperatorModel<Profile::kMaxGoals>;
+
+  // Derived sizes of a parameter set (also used to validate it against the profile).
+  struct Sizes {
+    int horizon_steps;  // H = h / dt: eq. 12 sums i = 0..H
+    int steps;          // L = ceil((tau + h) / dt) + 1 rewards per rollout
+    int align_states;   // predicted states kept for alignment: round(tau / dt) + 2, at most L
+  };
+  static Sizes sizes_for(const Params& p) {
+    Sizes s;
+    s.horizon_steps = static_cast<int>(std::lround(p.h / p.dt));
+    s.steps = static_cast<int>(std::ceil((p.tau + p.h) / p.dt - 1e-9)) + 1;
+    s.align_states = static_cast<int>(std::lround(p.tau / p.dt)) + 2;
+    if (s.align_states > s.steps) s.align_states = s.steps;
+    return s;
+  }
+  static bool fits(const Params& p) {
+    if (!(p.dt > 0.0) || !(p.h >= 0.0) || !(p.tau >= 0.0)) return false;
+    const Sizes s = sizes_for(p);
+    return p.k >= 1 && p.k <= Profile::kMaxRollouts && s.steps <= Profile::kMaxSteps &&
+           s.align_states <= Profile::kMaxAlignStates && p.voo_tries >= 1 && p.voo_tries <= 64;
+  }
+
+  void init(const Params& p, const Chain<N>* chain) {
+    p_ = p;
+    chain_ = chain;
+    sz_ = sizes_for(p);
+    plant_ = chain->plant_limits(p.accel_limit, p.plant_substep_s);
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      const double range = chain->bounded(j) ? chain->upper()[j] - chain->lower()[j] : kTwoPi;
+      sigma_[j] = std::sqrt(p.voo_sigma_frac * range);  // the original's variance convention
+    }
+    double g = 1.0;
+    for (int i = 0; i < Profile::kMaxSteps; ++i) {  // bound: kMaxSteps
+      discount_[i] = g;
+      g *= p.gamma;
+    }
+    reset();
+  }
+
+  // Forgets every arm (not the statistics).
+  void reset() {
+    head_ = 0;
+    count_ = 0;
+    for (int i = 0; i < Profile::kMaxArms; ++i) arms_[i].alive = false;  // bound: kMaxArms
+    work_.active = false;
+    has_best_ = false;
+    best_slot_ = -1;
+    pending_reeval_ = false;
+    reeval_cursor_ = 0;
+    cycle_ = 0;
+  }
+
+  // A new control cycle: the actual state the window is aligned to. Evicts arms older than tau
+  // (an expiring best arm is queued for fresh rollouts) and marks all arms for re-evaluation.
+  // Cost: O(expired arms), at most kMaxArms.
+  void begin_cycle(double now_s, const Vec& q, const Vec& v, const OpModel* op) {
+    now_ = now_s;
+    q_now_ = q;
+    v_now_ = v;
+    op_ = op;
+    ++cycle_;
+    reeval_cursor_ = 0;
+    // Evict from the oldest end. An arm exactly tau old is still in the window.
+    while (count_ > 0) {  // bound: kMaxArms
+      const int tail = slot_at(0);
+      if (work_.active && tail == work_.slot) break;  // the arm being rolled out stays
+      Arm& a = arms_[tail];
+      if (a.alive && !(now_ - a.t_gen > p_.tau + 1e-9)) break;
+      evict_tail();
+    }
+  }
+
+  // Spends at most `units` units of search. Returns the units spent (less only when a unit
+  // cannot be made, which does not happen once initialised). deadline_fn, if given, is asked
+  // between units and stops the search when it returns true.
+  template <class StopFn>
+  std::int64_t search(std::int64_t units, Rng* rng, StopFn&& stop) {
+    std::int64_t spent = 0;
+    while (spent < units) {  // bound: units
+      if (stop()) break;
+      run_unit(rng);
+      ++spent;
+    }
+    return spent;
+  }
+
+  // The nullspace target of the best arm, if any.
+  bool best(Vec* target, double* value) const {
+    if (!has_best_) return false;
+    *target = best_target_;
+    if (value) *value = best_value_;
+    return true;
+  }
+  int alive_arms() const {
+    int n = 0;
+    for (int i = 0; i < count_; ++i) n += arms_[slot_at(i)].alive ? 1 : 0;  // bound: kMaxArms
+    return n;
+  }
+  const SearchStats& stats() const { return stats_; }
+  const Sizes& sizes() const { return sz_; }
+
+  // Estimated value of target q* at the current state with a fresh set of `rollouts` rollouts
+  // (used by tests and by the anytime benchmark as the reference evaluation). Does not touch the
+  // window. Cost: rollouts * L rollout steps.
+  double evaluate_target(const Vec& target, int rollouts, Rng* rng) const {
+    double sum = 0.0;
+    for (int r = 0; r < rollouts; ++r) {  // bound: rollouts
+      RolloutBuf buf;
+      const int goal = op_->sample_goal(rng);
+      run_rollout(target, q_now_, v_now_, goal, rng, &buf, sz_.horizon_steps + 1);
+      double val = 0.0;
+      for (int i = 0; i <= sz_.horizon_steps; ++i) val += discount_[i] * buf.reward[i];  // bound: H
+      sum += val;
+    }
+    return sum / rollouts;
+  }
+
+ private:
+  struct Rollout {
+    double reward[Profile::kMaxSteps];
+    float q[Profile::kMaxAlignStates][N];
+    double p_gen;  // p(goal | xi_t) when generated (eq. 21's denominator)
+    int goal;      // -1: no goal (line model)
+  };
+  struct Arm {
+    Vec target;
+    double t_gen;
+    double value;
+    std::uint32_t eval_cycle;
+    bool alive;
+    int n_rollouts;
+    Rollout r[Profile::kMaxRollouts];
+  };
+  struct RolloutBuf {
+    double reward[Profile::kMaxSteps];
+  };
+  // The arm being rolled out, resumable across calls.
+  struct Work {
+    bool active = false;
+    int slot = -1;
+    int rollout = 0;
+    int step = 0;
+    Vec q0, v0;   // start state of every rollout of this arm
+    Vec q, v;     // current rollout state
+    int goal = -1;
+    int cur = 0;  // which of ev[] holds the current state's evaluation
+    ChainEval<N> ev[2];
+    ChainEval<N> ev0;  // evaluation at the start state, shared by the arm's k rollouts
+  };
+
+  int slot_at(int i) const {  // i-th oldest
+    int s = head_ - count_ + i;
+    if (s < 0) s += Profile::kMaxArms;
+    return s;
+  }
+  // Drops the oldest slot. An expiring best arm is queued to be rolled out afresh ("when the
+  // best arm's slot expires it is re-evaluated with fresh rollouts"); its target stays in use by
+  // the fast path meanwhile.
+  void evict_tail() {
+    const int tail = slot_at(0);
+    Arm& a = arms_[tail];
+    if (a.alive) {
+      ++stats_.arms_expired;
+      if (tail == best_slot_) {
+        pending_target_ = a.target;
+        pending_reeval_ = true;
+        best_slot_ = -1;
+      }
+    }
+    a.alive = false;
+    --count_;
+  }
+
+  void run_unit(Rng* rng) {
+    // 1. Re-score the window at the new state, the previous best first.
+    if (reeval_cursor_ <= count_) {
+      reevaluate_next();
+      return;
+    }
+    // 2. Roll out the arm in progress, or draw a new one.
+    if (!work_.active) {
+      start_arm(rng);
+      return;
+    }
+    rollout_step(rng);
+  }
+
+  void reevaluate_next() {
+    // Cursor 0 is the previous best arm; then every arm, oldest first (skipping the best).
+    int slot = -1;
+    if (reeval_cursor_ == 0) {
+      slot = best_slot_;
+    } else {
+      slot = slot_at(reeval_cursor_ - 1);
+      if (slot == best_slot_) slot = -1;
+    }
+    ++reeval_cursor_;
+    if (slot < 0) return;
+    Arm& a = arms_[slot];
+    if (!a.alive || (work_.active && slot == work_.slot) || a.eval_cycle == cycle_) return;
+    score_arm(slot);
+    ++stats_.reevaluations;
+  }
+
+  // Aligns every rollout of the arm to the current state (eq. 13, the discard rule), weights
+  // it by importance sampling (eq. 21) and averages. An arm with no surviving rollout is dropped.
+  // Cost: k * (3 distance checks + H + 1 terms).
+  void score_arm(int slot) {
+    Arm& a = arms_[slot];
+    const double age = now_ - a.t_gen;
+    const int a0 = static_cast<int>(std::lround(age / p_.dt));
+    double sum = 0.0;
+    int n = 0;
+    for (int r = 0; r < a.n_rollouts; ++r) {  // bound: kMaxRollouts
+      const Rollout& ro = a.r[r];
+      int best_i = -1;
+      double best_d = HUGE_VAL;
+      const int cand[3] = {a0, a0 - 1, a0 + 1};
+      for (int c = 0; c < 3; ++c) {  // bound: 3 candidate shifts
+        const int i = cand[c];
+        // Both ends checked: the state must be stored, and the H+1 rewards from it must exist
+        // (the original read one element past the end here).
+        if (i < 0 || i >= sz_.align_states || i + sz_.horizon_steps >= sz_.steps) continue;
+        double d2 = 0.0;
+        for (int j = 0; j < N; ++j) {  // bound: N joints
+          const double d = joint_difference(static_cast<double>(ro.q[i][j]), q_now_(j),
+                                            chain_->types()[j]);
+          d2 += d * d;
+        }
+        if (d2 < best_d) {
+          best_d = d2;
+          best_i = i;
+        }
+      }
+      if (best_i < 0 || !(best_d <= p_.align_threshold * p_.align_threshold)) continue;
+      double val = 0.0;
+      for (int i = 0; i <= sz_.horizon_steps; ++i)  // bound: H + 1 <= kMaxSteps
+        val += discount_[i] * ro.reward[best_i + i];
+      double wgt = 1.0;
+      if (ro.goal >= 0 && op_->uses_goals() && ro.goal < op_->goal_count())
+        wgt = op_->goal_probability(ro.goal) / ro.p_gen;
+      sum += val * wgt;
+      ++n;
+    }
+    a.eval_cycle = cycle_;
+    if (n == 0) {
+      a.alive = false;
+      ++stats_.arms_dropped;
+      if (slot == best_slot_) best_slot_ = -1;  // its target stays in use until another is scored
+      return;
+    }
+    a.value = sum / n;
+    consider_best(slot);
+  }
+
+  // The best arm is the argmax over the arms scored in the current cycle; until one is, the
+  // previous cycle's best target stays in use.
+  void consider_best(int slot) {
+    const Arm& a = arms_[slot];
+    const bool current = best_slot_ >= 0 && arms_[best_slot_].alive &&
+                         arms_[best_slot_].eval_cycle == cycle_ && best_slot_ != slot;
+    if (current && !(a.value > arms_[best_slot_].value)) return;
+    best_slot_ = slot;
+    best_target_ = a.target;
+    best_value_ = a.value;
+    has_best_ = true;
+  }
+
+  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared.
+  double dist2(const Vec& a, const Vec& b) const { return chain_->difference(a, b).squaredNorm(); }
+
+  // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive
+  // arm. Cost: O(alive arms * N), exits at the first closer arm.
+  bool in_best_cell(const Vec& x) const {
+    const double db = dist2(x, best_target_);
+    for (int i = 0; i < count_; ++i) {  // bound: kMaxArms
+      const int s = slot_at(i);
+      if (s == best_slot_ || !arms_[s].alive) continue;
+      if (dist2(x, arms_[s].target) < db) return false;
+    }
+    return true;
+  }
+
+  Vec uniform_target(Rng* rng) const {
+    Vec x;
+    for (int j = 0; j < N; ++j)  // bound: N joints
+      x(j) = chain_->bounded(j) ? rng->uniform(chain_->lower()[j], chain_->upper()[j])
+                                : rng->uniform(-kPi, kPi);
+    return x;
+  }
+
+  Vec clamp_target(Vec x) const {
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (chain_->bounded(j))
+        x(j) = plant_detail::clampd(x(j), chain_->lower()[j], chain_->upper()[j]);
+      else
+        x(j) = wrap_angle(x(j));
+    }
+    return x;
+  }
+
+  // VOO (section 4.1.2): with probability w (or with no best arm) a uniform target; otherwise a
+  // Gaussian around the best arm until one falls in its Voronoi cell, at most voo_tries tries,
+  // then the try closest to the best arm. Cost: voo_tries * O(alive arms * N).
+  Vec voo_sample(Rng* rng) {
+    const bool best_alive = has_best_ && best_slot_ >= 0 && arms_[best_slot_].alive;
+    if (!best_alive || rng->uniform() < p_.w) {
+      ++stats_.voo_uniform;
+      return uniform_target(rng);
+    }
+    ++stats_.voo_gaussian;
+    Vec closest = best_target_;
+    double closest_d = HUGE_VAL;
+    for (int t = 0; t < p_.voo_tries; ++t) {  // bound: voo_tries <= 64
+      Vec x;
+      for (int j = 0; j < N; ++j) x(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
+      x = clamp_target(x);
+      if (in_best_cell(x)) return x;
+      const double d = dist2(x, best_target_);
+      if (d < closest_d) {
+        closest_d = d;
+        closest = x;
+      }
+    }
+    ++stats_.voo_cell_misses;
+    return closest;
+  }
+
+  // Claims the next ring slot (evicting the oldest arm when the ring is full) and starts the
+  // rollouts of a new arm from the current state.
+  void start_arm(Rng* rng) {
+    Vec target;
+    if (pending_reeval_) {
+      target = pending_target_;
+      pending_reeval_ = false;
+    } else {
+      target = voo_sample(rng);
+    }
+    if (count_ == Profile::kMaxArms) evict_tail();
+    const int slot = head_;
+    head_ = (head_ + 1) % Profile::kMaxArms;
+    ++count_;
+    Arm& a = arms_[slot];
+    a.alive = false;  // not visible to the window until its rollouts are done
+    a.target = target;
+    a.t_gen = now_;
+    a.n_rollouts = 0;
+    a.eval_cycle = 0;
+    work_.active = true;
+    work_.slot = slot;
+    work_.rollout = 0;
+    work_.step = 0;
+    work_.q0 = q_now_;
+    work_.v0 = v_now_;
+    chain_->evaluate(q_now_, p_.damping_max, p_.damping_manip_threshold, &work_.ev0);
+  }
+
+  // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need.
+  void rollout_step(Rng* rng) {
+    Arm& a = arms_[work_.slot];
+    Rollout& ro = a.r[work_.rollout];
+    if (work_.step == 0) {
+      work_.q = work_.q0;
+      work_.v = work_.v0;
+      work_.ev[0] = work_.ev0;
+      work_.cur = 0;
+      work_.goal = op_->sample_goal(rng);
+      ro.goal = work_.goal;
+      ro.p_gen = work_.goal >= 0 ? op_->goal_probability(work_.goal) : 1.0;
+      for (int j = 0; j < N; ++j) ro.q[0][j] = static_cast<float>(work_.q(j));  // bound: N
+    }
+    const ChainEval<N>& cur = work_.ev[work_.cur];
+    ChainEval<N>& next = work_.ev[1 - work_.cur];
+    step_once(a.target, cur, work_.goal, rng, &work_.q, &work_.v, &next, &ro.reward[work_.step]);
+    ++stats_.rollout_steps;
+    ++work_.step;
+    if (work_.step < sz_.align_states)
+      for (int j = 0; j < N; ++j) ro.q[work_.step][j] = static_cast<float>(work_.q(j));  // bound: N
+    work_.cur = 1 - work_.cur;
+    if (work_.step < sz_.steps) return;
+    // Rollout done.
+    ++stats_.rollouts;
+    ++a.n_rollouts;
+    ++work_.rollout;
+    work_.step = 0;
+    if (work_.rollout < p_.k) return;
+    // Arm done: into the window, scored at the current state.
+    work_.active = false;
+    a.alive = true;
+    ++stats_.arms_completed;
+    score_arm(work_.slot);
+  }
+
+  // s_i -> s_{i+1} (eq. 11) and the reward of that transition (eqs. 14-17).
+  void step_once(const Vec& target, const ChainEval<N>& cur, int goal, Rng* rng, Vec* q, Vec* v,
+                 ChainEval<N>* next, double* reward) const {
+    const Vec6 u = op_->sample_command(cur.pose, goal, rng);
+    const Vec z = p_.alpha * chain_->difference(target, *q);  // eq. 9
+    const Vec qdot = cur.P.solve(u) + cur.P.project_nullspace(z);  // eq. 10
+    plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
+    chain_->evaluate(*q, p_.damping_max, p_.damping_manip_threshold, next);
+    *reward = transition_reward<N>(*chain_, p_.reward, cur.pose, u, p_.dt, *next, *q);
+  }
+
+  // A whole rollout into buf (for evaluate_target). Cost: steps rollout steps.
+  void run_rollout(const Vec& target, const Vec& q0, const Vec& v0, int goal, Rng* rng,
+                   RolloutBuf* buf, int steps) const {
+    Vec q = q0, v = v0;
+    ChainEval<N> ev[2];
+    chain_->evaluate(q, p_.damping_max, p_.damping_manip_threshold, &ev[0]);
+    int c = 0;
+    for (int i = 0; i < steps; ++i) {  // bound: steps <= kMaxSteps
+      step_once(target, ev[c], goal, rng, &q, &v, &ev[1 - c], &buf->reward[i]);
+      c = 1 - c;
+    }
+  }
+
+  Params p_;
+  const Chain<N>* chain_ = nullptr;
+  const OpModel* op_ = nullptr;
+  Sizes sz_ = {0, 0, 0};
+  PlantLimits plant_ = {};
+  double sigma_[N] = {};
+  double discount_[Profile::kMaxSteps] = {};
+
+  Arm arms_[Profile::kMaxArms];
+  int head_ = 0, count_ = 0;
+  Work work_;
+  double now_ = 0.0;
+  Vec q_now_ = Vec::Zero(), v_now_ = Vec::Zero();
+  std::uint32_t cycle_ = 0;
+  int reeval_cursor_ = 0;
+
+  bool has_best_ = false;
+  int best_slot_ = -1;
+  Vec best_target_ = Vec::Zero();
+  double best_value_ = 0.0;
+  bool pending_reeval_ = false;
+  Vec pending_target_ = Vec::Zero();
+
+  SearchStats stats_;
+};
+
+}  // namespace pks

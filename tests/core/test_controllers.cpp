@@ -1,0 +1,318 @@
+// Intrusive tests of the controllers: output guarantees over random states (property tests),
+// determinism, and one test per defect of the authors' code (../shared/notes).
+//
+// Usage: test_controllers [cycles-per-controller]   (default 100000; the ASan build runs fewer)
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "controller_fixture.hpp"
+
+#include "pks_cmocka.h"
+
+using namespace pks;
+using namespace pks_test;
+
+static long g_cycles = 100000;
+
+static StepInput<N> input(const Vec& q, const Vec6& u, double now) {
+  StepInput<N> in;
+  in.q = q;
+  in.v = Vec::Zero();
+  in.twist = u;
+  in.twist_time_s = now;
+  in.now_s = now;
+  in.gripper_event = false;
+  return in;
+}
+
+static Budget steps(std::int64_t n) {
+  Budget b;
+  b.steps = n;
+  return b;
+}
+
+// Checks every guarantee of one output; returns the worst nullspace leak |J qdot - J J^+ u|.
+static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutput<N>& out) {
+  const Chain<N>& ch = c.chain();
+  for (int j = 0; j < N; ++j) {
+    assert_true(std::isfinite(out.qdot(j)));
+    assert_true(std::fabs(out.qdot(j)) <= ch.velocity()[j] * (1.0 + 1e-12));
+    if (ch.bounded(j) && in.q(j) >= ch.lower()[j] && in.q(j) <= ch.upper()[j]) {
+      const double next = in.q(j) + out.qdot(j) * c.params().period_s;
+      assert_true(next <= ch.upper()[j] + 1e-12 && next >= ch.lower()[j] - 1e-12);
+    }
+  }
+  const std::uint32_t unclean = kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist |
+                                kFlagAccelLimited | kFlagOutsideLimits;
+  if (out.flags & unclean) return 0.0;
+  ChainEval<N> ev;
+  ch.evaluate(in.q, 0.0, 0.0, &ev);
+  // The task-space part of the law: J^+ u, with the damped baseline's own fixed damping.
+  if (c.params().algorithm == Algorithm::kDamped)
+    ev.P.factor(ev.J, c.params().damping * c.params().damping);
+  const Vec6 want = ev.J * ev.P.solve(in.twist);
+  return (ev.J * out.qdot - want).norm();
+}
+
+static void property_run(Preset preset, long cycles, std::uint64_t seed) {
+  std::printf("preset %d, %ld cycles, seed %llu\n", static_cast<int>(preset), cycles,
+              static_cast<unsigned long long>(seed));
+  auto c = make(preset, seed);
+  assert_non_null(c.get());
+  set_test_goals(c.get());
+  Gen g(seed);
+  double worst_leak = 0.0;
+  long clean = 0, with_target = 0;
+  double now = 0.0;
+  Vec q = g.q_within_limits();
+  for (long i = 0; i < cycles; ++i) {
+    // Runs of 50 coherent cycles (the state follows the output, so the search window's
+    // alignment holds and nullspace targets are in use), each from a fresh random state.
+    if (i % 50 == 0) q = g.q_within_limits();
+    now += c->params().period_s;
+    StepInput<N> in = input(q, g.twist(), now);
+    const double r = g.u(0, 1);
+    if (r < 0.02) in.twist.setZero();
+    if (r > 0.98) in.twist_time_s = now - 1.0;  // stale
+    in.gripper_event = g.u(0, 1) < 0.01;
+    StepOutput<N> out;
+    c->step(in, steps(static_cast<std::int64_t>(g.u(0, 400))), &out);
+    if (!(out.flags & kFlagNoTarget) && (out.target - q).squaredNorm() > 0.0) ++with_target;
+    const double leak = check_output(*c, in, out);
+    if (!(out.flags & (kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist))) ++clean;
+    worst_leak = leak > worst_leak ? leak : worst_leak;
+    if (in.twist.squaredNorm() == 0.0 && !(out.flags & kFlagStale))
+      assert_true(out.qdot.squaredNorm() == 0.0);  // no nullspace drift when the operator stops
+    q = q + out.qdot * c->params().period_s;
+  }
+  std::printf("  clean outputs %ld, with a nullspace target %ld, worst nullspace twist leak %.3g\n",
+              clean, with_target, worst_leak);
+  if (preset == Preset::kPrediKCSShort || preset == Preset::kPrediKCSLong)
+    assert_true(with_target > cycles / 2);
+  assert_true(clean > cycles / 10);  // the leak bound was exercised, not vacuous
+  assert_true(worst_leak < 1e-9);
+}
+
+static void test_property_min_norm(void** s) { (void)s; property_run(Preset::kMinNorm, g_cycles, 11); }
+static void test_property_damped(void** s) { (void)s; property_run(Preset::kDamped, g_cycles, 12); }
+static void test_property_gradient(void** s) {
+  (void)s;
+  property_run(Preset::kGradientProjection, g_cycles, 13);
+}
+static void test_property_predikct(void** s) {
+  (void)s;
+  property_run(Preset::kPrediKCT, g_cycles, 14);
+}
+static void test_property_predikcs_short(void** s) {
+  (void)s;
+  property_run(Preset::kPrediKCSShort, g_cycles, 15);
+}
+static void test_property_predikcs_long(void** s) {
+  (void)s;
+  property_run(Preset::kPrediKCSLong, g_cycles, 16);
+}
+
+// Same seed, inputs and step budgets: bit-identical outputs. A different seed differs.
+static void run_trace(Preset preset, std::uint64_t seed, double* trace, int cycles) {
+  auto c = make(preset, seed);
+  set_test_goals(c.get());
+  Gen g(99);
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;  // the authors' start pose
+  for (int i = 0; i < cycles; ++i) {
+    StepOutput<N> out;
+    c->step(input(q, g.twist(), 0.1 * (i + 1)), steps(300), &out);
+    for (int j = 0; j < N; ++j) trace[i * N + j] = out.qdot(j);
+    q += 0.1 * out.qdot;
+  }
+}
+
+static void test_determinism(void** s) {
+  (void)s;
+  const int cycles = 200;
+  static double a[200 * N], b[200 * N], d[200 * N];
+  const Preset presets[] = {Preset::kPrediKCSLong, Preset::kPrediKCT};
+  for (Preset p : presets) {
+    run_trace(p, 7, a, cycles);
+    run_trace(p, 7, b, cycles);
+    run_trace(p, 8, d, cycles);
+    assert_memory_equal(a, b, sizeof(a));
+    assert_memory_not_equal(a, d, sizeof(a));
+  }
+}
+
+// Empty window: no arm yet -> exactly min-norm, flagged.
+static void test_empty_window(void** s) {
+  (void)s;
+  auto kcs = make(Preset::kPrediKCSLong, 1);
+  auto mn = make(Preset::kMinNorm, 1);
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  Vec6 u;
+  u << 0.05, 0, -0.05, 0, 0, 0;
+  StepOutput<N> o1, o2;
+  kcs->step(input(q, u, 0.1), steps(0), &o1);
+  mn->step(input(q, u, 0.1), steps(0), &o2);
+  assert_true(o1.flags & kFlagNoTarget);
+  assert_memory_equal(o1.qdot.data(), o2.qdot.data(), sizeof(double) * N);
+  assert_int_equal(kcs->predikcs().alive_arms(), 0);
+}
+
+// Zero twist: zero output even with a nullspace target; stale twist: ramp to rest within the
+// acceleration limit, nullspace included.
+static void test_zero_and_stale_twist(void** s) {
+  (void)s;
+  Params p;
+  auto c = make(Preset::kPrediKCSLong, 3, &p);
+  set_test_goals(c.get());
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  Vec6 u;
+  u << 0.075, 0.0, -0.075, 0, 0, 0;
+  StepOutput<N> out;
+  double t = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    t += 0.1;
+    c->step(input(q, u, t), steps(2000), &out);
+    q += 0.1 * out.qdot;
+  }
+  assert_false(out.flags & kFlagNoTarget);
+  t += 0.1;
+  c->step(input(q, Vec6::Zero(), t), steps(100), &out);
+  assert_true(out.flags & kFlagZeroTwist);
+  assert_true(out.qdot.squaredNorm() == 0.0);
+  // Moving again, then the operator stream stops: the twist goes stale.
+  for (int i = 0; i < 5; ++i) {
+    t += 0.1;
+    c->step(input(q, u, t), steps(100), &out);
+    q += 0.1 * out.qdot;
+  }
+  Vec prev = out.qdot;
+  assert_true(prev.norm() > 0.05);
+  const double last_twist_t = t;
+  const double dv = p.accel_limit * p.period_s;
+  int k = 0;
+  for (; k < 100; ++k) {
+    t += 0.1;
+    StepInput<N> in = input(q, u, t);
+    in.twist_time_s = last_twist_t;
+    c->step(in, steps(50), &out);
+    if (t - last_twist_t > p.stale_timeout_s) {
+      assert_true(out.flags & kFlagStale);
+      for (int j = 0; j < N; ++j) assert_true(std::fabs(out.qdot(j) - prev(j)) <= dv + 1e-12);
+    }
+    prev = out.qdot;
+    q += 0.1 * out.qdot;
+    if (out.qdot.squaredNorm() == 0.0) break;
+  }
+  assert_true(k < 100);  // came to rest
+}
+
+// Alignment indices at both ends of a rollout, and the window's oldest slot at exactly tau.
+static void test_window_edges(void** s) {
+  (void)s;
+  Params p;
+  auto c = make(Preset::kPrediKCSLong, 5, &p);
+  set_test_goals(c.get());
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  Vec6 u;
+  u << 0.05, 0.0, 0.0, 0, 0, 0;
+  StepOutput<N> out;
+  // Arms generated during the first cycle only (t = 0.1), then no more search.
+  c->step(input(q, u, 0.1), steps(20000), &out);
+  const auto& kcs = c->predikcs();
+  const int born = kcs.alive_arms();
+  assert_true(born > 5);
+  assert_int_equal(kcs.stats().arms_expired, 0);
+  // Same state at exactly t = 0.1 + tau: still in the window (an arm's age may equal tau).
+  c->step(input(q, Vec6::Zero(), 0.1 + p.tau), steps(0), &out);
+  assert_int_equal(kcs.stats().arms_expired, 0);
+  // Re-scoring at that age uses alignment index round(3.0/1.0) = 3 and its neighbours 2 and 4;
+  // with L = 15 rewards and H = 11, index 4 needs rewards 4..15: out of range, so it must not
+  // be used (the original read past the end here). ASan would not see an in-struct overread;
+  // the sizes make it explicit instead.
+  assert_int_equal(kcs.sizes().steps, 15);
+  assert_int_equal(kcs.sizes().horizon_steps, 11);
+  assert_int_equal(kcs.sizes().align_states, 5);
+  c->search(steps(born + 2));  // re-score every arm at age tau
+  // One cycle later they are all expired, and counted.
+  c->step(input(q, Vec6::Zero(), 0.2 + p.tau), steps(0), &out);
+  assert_true(kcs.stats().arms_expired + kcs.stats().arms_dropped >= static_cast<std::uint64_t>(born));
+  assert_true(kcs.stats().arms_expired > 0);
+}
+
+// Near the elbow singularity the damped law stays bounded where the undamped one spikes.
+static void test_singularity_no_spike(void** s) {
+  (void)s;
+  auto c = make(Preset::kMinNorm, 1);
+  const Chain<N>& ch = c->chain();
+  Vec6 u;
+  u << 0.075, 0, 0, 0, 0, 0;  // along the stretched arm: the singular direction
+  double worst_damped = 0.0, worst_undamped = 0.0;
+  for (int i = 0; i <= 400; ++i) {
+    const double elbow = 0.4 * std::pow(10.0, -i / 100.0);  // 0.4 .. 4e-5 rad
+    Vec q;
+    q << 0, 0, 0, elbow, 0, 0, 0;
+    ChainEval<N> ev;
+    ch.evaluate(q, c->params().damping_max, c->params().damping_manip_threshold, &ev);
+    worst_damped = std::fmax(worst_damped, ev.P.solve(u).cwiseAbs().maxCoeff());
+    PseudoInverse<N> P;
+    if (P.factor(ev.J, 0.0)) worst_undamped = std::fmax(worst_undamped, P.solve(u).cwiseAbs().maxCoeff());
+    StepOutput<N> out;
+    c->step(input(q, u, 0.1 * (i + 1)), steps(0), &out);
+    for (int j = 0; j < N; ++j) assert_true(std::fabs(out.qdot(j)) <= ch.velocity()[j]);
+  }
+  std::printf("max |qdot| approaching the elbow singularity: damped %.3g, undamped %.3g rad/s\n",
+              worst_damped, worst_undamped);
+  assert_true(worst_undamped > 7.8);  // the original's recorded spike is reproduced undamped
+  assert_true(worst_damped < 2.0);
+}
+
+static void test_profile_refusals(void** s) {
+  (void)s;
+  Params p = preset_params(Preset::kPrediKCSLong);
+  p.k = Profile::kMaxRollouts + 1;
+  Ctl* c = new Ctl();
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
+  p = preset_params(Preset::kPrediKCSLong);
+  p.h = 100.0;
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
+  p = preset_params(Preset::kPrediKCT);
+  p.tree_depth = Profile::kMaxTreeDepth + 1;
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
+  p = preset_params(Preset::kPrediKCSLong);
+  p.alpha = std::nan("");
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kInvalidParameter));
+  p = preset_params(Preset::kPrediKCSLong);
+  p.w = 1.5;
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kInvalidParameter));
+  // The mcu profile refuses the long-horizon preset's window at k = 16 but takes the presets.
+  auto* m = new Controller<ProfileMcu>();
+  assert_int_equal(static_cast<int>(m->init(preset_params(Preset::kPrediKCSLong), fetch())), 0);
+  assert_int_equal(static_cast<int>(m->init(preset_params(Preset::kPrediKCT), fetch())),
+                   static_cast<int>(CoreStatus::kConfigExceedsProfile));  // depth 4 > 3
+  delete m;
+  delete c;
+}
+
+int main(int argc, char** argv) {
+  if (argc > 1) g_cycles = std::strtol(argv[1], nullptr, 10);
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_empty_window),
+      cmocka_unit_test(test_zero_and_stale_twist),
+      cmocka_unit_test(test_window_edges),
+      cmocka_unit_test(test_singularity_no_spike),
+      cmocka_unit_test(test_profile_refusals),
+      cmocka_unit_test(test_determinism),
+      cmocka_unit_test(test_property_min_norm),
+      cmocka_unit_test(test_property_damped),
+      cmocka_unit_test(test_property_gradient),
+      cmocka_unit_test(test_property_predikcs_short),
+      cmocka_unit_test(test_property_predikcs_long),
+      cmocka_unit_test(test_property_predikct),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
