@@ -1,0 +1,22 @@
+<!-- Refusal fixture for tests/robots/check_refusals.py: link c is the child of two joints. -->
+<robot name="bad">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="ab" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="bc" type="revolute">
+    <parent link="b"/>
+    <child link="c"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="ac" type="revolute">
+    <parent link="a"/>
+    <child link="c"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
