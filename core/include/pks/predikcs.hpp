@@ -338,6 +338,9 @@ class PrediKCS {
   // then the try closest to the best arm. Cost: voo_tries * O(alive arms * N).
   Vec voo_sample(Rng* rng) {
     const bool best_alive = has_best_ && best_slot_ >= 0 && arms_[best_slot_].alive;
+    // An empty window starts from the current configuration: the arm that keeps the joints
+    // where they are, so the search always has the "no reconfiguration" option scored.
+    if (!best_alive && count_ == 0) return q_now_;
     if (!best_alive || rng->uniform() < p_.w) {
       ++stats_.voo_uniform;
       return uniform_target(rng);
