@@ -38,12 +38,13 @@ test: test-release test-asan
 	@echo "make test: all test suites passed"
 
 demo: build
-	@tools/deps.sh demo
 	$(BUILD)/bin/pks-demo
 
 bench: build
+	@tools/deps.sh bench
 	@mkdir -p $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-run $(BUILD)/bench
+	$(BUILD)/bin/pks-bench-core-run $(BUILD)/bench
 
 regen:
 	/usr/bin/python3 robots/regen.py

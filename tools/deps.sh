@@ -8,8 +8,8 @@ set -euo pipefail
 declare -A PKGS
 PKGS[build]="cmake make g++ gcc libeigen3-dev libcmocka-dev libbz2-dev python3 libbenchmark-dev \
 liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libtinyxml2-dev"
-PKGS[test]="clang libclang-rt-14-dev"
-PKGS[bench]=""
+PKGS[test]=""
+PKGS[bench]="python3-numpy python3-matplotlib"
 PKGS[demo]="python3-numpy python3-scipy python3-matplotlib"
 
 want=()

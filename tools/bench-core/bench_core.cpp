@@ -1,0 +1,268 @@
+// pks-bench-core OUTDIR: the controller benchmarks of `make bench` (docs/benchmarks.md).
+//   - fast path latency per call (median, p99.9) with a populated PrediKCS window;
+//   - PrediKCS search throughput at k = 7 rollouts of 15 steps (long-horizon preset), one core;
+//   - the cost of one search unit (the worst overshoot of a deadline);
+//   - PrediKCT time per decision at its defaults;
+//   - the anytime curve: value of the chosen arm (under a large reference evaluation) against
+//     the search budget, 0.1 ms to 100 ms;
+//   - sizeof the controller state per profile.
+// Writes OUTDIR/core.json (a flat object of named figures) and OUTDIR/anytime.json.
+// Timing uses CLOCK_MONOTONIC; figures are medians because the machine is shared.
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pks/controller.hpp"
+#include "pks_robots/fetch_gripper.hpp"
+
+using namespace pks;
+using Profile = ProfileDesktop;
+using Ctl = Controller<Profile>;
+constexpr int N = 7;
+using Vec = VecN<N>;
+
+namespace {
+
+std::int64_t now_ns(void* = nullptr) {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double idx = p * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(idx);
+  const double f = idx - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+Vec start_pose() {
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  return q;
+}
+
+void set_goals(Ctl* c) {
+  Pose g[4];
+  const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
+  Mat3 down;
+  down << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  for (int i = 0; i < 4; ++i) {
+    g[i].p = Vec3(pts[i][0], pts[i][1], pts[i][2]);
+    g[i].R = i < 2 ? down : Mat3::Identity();
+  }
+  c->operator_model().set_goals(g, 4);
+}
+
+std::unique_ptr<Ctl> make(Preset preset, std::uint64_t seed) {
+  Params p = preset_params(preset);
+  p.seed = seed;
+  std::unique_ptr<Ctl> c(new Ctl());
+  if (c->init(p, &robots::fetch_gripper::kModel) != CoreStatus::kOk) {
+    std::fprintf(stderr, "pks-bench-core: init failed\n");
+    std::exit(1);
+  }
+  set_goals(c.get());
+  return c;
+}
+
+StepInput<N> input(const Vec& q, double t) {
+  StepInput<N> in;
+  in.q = q;
+  in.v = Vec::Zero();
+  in.twist << 0.0, 0.0, -0.075, 0, 0, 0;
+  in.twist_time_s = t;
+  in.now_s = t;
+  in.gripper_event = false;
+  return in;
+}
+
+struct Json {
+  std::string s = "{";
+  void add(const char* k, double v) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%s\n  \"%s\": %.6g", s.size() > 1 ? "," : "", k, v);
+    s += buf;
+  }
+  std::string str() const { return s + "\n}\n"; }
+};
+
+void write(const std::string& path, const std::string& text) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "pks-bench-core: cannot write %s\n", path.c_str());
+    std::exit(1);
+  }
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: pks-bench-core OUTDIR\n");
+    return 2;
+  }
+  const std::string out = argv[1];
+  Json j;
+
+  // 1. Fast path: a populated window (long horizon), then step() with a zero search budget.
+  {
+    auto c = make(Preset::kPrediKCSLong, 1);
+    Vec q = start_pose();
+    StepOutput<N> o;
+    Budget warm;
+    warm.steps = 20000;
+    c->step(input(q, 0.1), warm, &o);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n01;
+    std::vector<double> lat;
+    const int calls = 200000;
+    lat.reserve(calls);
+    Budget none;
+    double t = 0.1;
+    for (int i = 0; i < calls; ++i) {
+      Vec qi = q;
+      for (int k = 0; k < N; ++k) qi(k) += 1e-3 * n01(rng);
+      t += 1e-6;  // keeps the window (tau = 3 s) from expiring during the run
+      const StepInput<N> in = input(qi, t);
+      const std::int64_t a = now_ns();
+      c->step(in, none, &o);
+      const std::int64_t b = now_ns();
+      lat.push_back(static_cast<double>(b - a));
+    }
+    j.add("fastpath_median_ns", percentile(lat, 0.5));
+    j.add("fastpath_p999_ns", percentile(lat, 0.999));
+    j.add("fastpath_window_arms", c->predikcs().alive_arms());
+    std::printf("fast path: median %.0f ns, p99.9 %.0f ns (%d arms in the window)\n",
+                percentile(lat, 0.5), percentile(lat, 0.999), c->predikcs().alive_arms());
+  }
+
+  // 2. Search throughput (k = 7, 15 steps per rollout) and the cost of one unit.
+  {
+    auto c = make(Preset::kPrediKCSLong, 2);
+    Vec q = start_pose();
+    StepOutput<N> o;
+    Budget none;
+    c->step(input(q, 0.1), none, &o);
+    std::vector<double> rates_arms, rates_steps;
+    for (int rep = 0; rep < 7; ++rep) {
+      const auto s0 = c->predikcs().stats();
+      Budget b;
+      b.steps = 400000;
+      const std::int64_t a = now_ns();
+      c->search(b);
+      const std::int64_t e = now_ns();
+      const auto s1 = c->predikcs().stats();
+      const double sec = static_cast<double>(e - a) * 1e-9;
+      rates_arms.push_back(static_cast<double>(s1.arms_completed - s0.arms_completed) / sec);
+      rates_steps.push_back(static_cast<double>(s1.rollout_steps - s0.rollout_steps) / sec);
+      c->step(input(q, 0.1 + 0.1 * (rep + 1)), none, &o);  // a new cycle: re-scoring included
+    }
+    const double arms = percentile(rates_arms, 0.5), steps = percentile(rates_steps, 0.5);
+    j.add("predikcs_arms_per_s", arms);
+    j.add("predikcs_steps_per_s", steps);
+    j.add("predikcs_speedup_vs_original_arms", arms / 580.0);
+    j.add("predikcs_steps_per_rollout", c->predikcs().sizes().steps);
+    std::printf("PrediKCS search: %.0f arms/s, %.0f rollout steps/s (median of 7; original: 580 "
+                "arms/s)\n", arms, steps);
+    std::vector<double> unit;
+    for (int i = 0; i < 200000; ++i) {
+      Budget b;
+      b.steps = 1;
+      const std::int64_t a = now_ns();
+      c->search(b);
+      unit.push_back(static_cast<double>(now_ns() - a));
+    }
+    j.add("search_unit_median_ns", percentile(unit, 0.5));
+    j.add("search_unit_p999_ns", percentile(unit, 0.999));
+    j.add("search_unit_max_ns", percentile(unit, 1.0));
+    std::printf("one search unit: median %.0f ns, p99.9 %.0f ns, max %.0f ns\n",
+                percentile(unit, 0.5), percentile(unit, 0.999), percentile(unit, 1.0));
+  }
+
+  // 3. PrediKCT decision.
+  {
+    auto c = make(Preset::kPrediKCT, 4);
+    Vec q = start_pose();
+    StepOutput<N> o;
+    Budget none;
+    std::vector<double> d;
+    for (int i = 0; i < 3000; ++i) {
+      const StepInput<N> in = input(q, 0.1 * (i + 1));
+      const std::int64_t a = now_ns();
+      c->step(in, none, &o);
+      d.push_back(static_cast<double>(now_ns() - a));
+      q += 0.1 * o.qdot;
+      if (i % 100 == 99) q = start_pose();
+    }
+    j.add("predikct_decision_us", percentile(d, 0.5) * 1e-3);
+    j.add("predikct_decision_p999_us", percentile(d, 0.999) * 1e-3);
+    j.add("predikct_nodes", c->predikct().nodes_used());
+    std::printf("PrediKCT decision: median %.1f us, p99.9 %.1f us (%d motion-candidate nodes)\n",
+                percentile(d, 0.5) * 1e-3, percentile(d, 0.999) * 1e-3, c->predikct().nodes_used());
+  }
+
+  // 4. Anytime curve: budget -> reference value of the chosen arm.
+  {
+    const double budgets_ms[] = {0.1, 0.3, 1, 3, 10, 30, 100};
+    std::string a = "{\n  \"budget_ms\": [0.1, 0.3, 1, 3, 10, 30, 100],\n  \"runs\": [";
+    const int seeds = 5;
+    std::vector<double> med;
+    for (int bi = 0; bi < 7; ++bi) {
+      std::vector<double> vals;
+      for (int s = 0; s < seeds; ++s) {
+        auto c = make(Preset::kPrediKCSLong, 100 + s);
+        Vec q = start_pose();
+        StepOutput<N> o;
+        Budget none;
+        c->step(input(q, 0.1), none, &o);
+        Budget b;
+        b.steps = 1LL << 40;
+        b.now_ns = now_ns;
+        b.deadline_ns = now_ns() + static_cast<std::int64_t>(budgets_ms[bi] * 1e6);
+        c->search(b);
+        Vec target;
+        Rng ref(777);  // the same reference draws for every budget and seed
+        double v;
+        if (c->predikcs().best(&target, nullptr)) {
+          v = c->predikcs().evaluate_target(target, 400, &ref);
+        } else {
+          // No arm yet: the controller runs min-norm, i.e. a nullspace target equal to q.
+          v = c->predikcs().evaluate_target(q, 400, &ref);
+        }
+        vals.push_back(v);
+      }
+      med.push_back(percentile(vals, 0.5));
+      a += bi ? ", [" : "[";
+      for (int s = 0; s < seeds; ++s) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s%.6g", s ? ", " : "", vals[s]);
+        a += buf;
+      }
+      a += "]";
+      std::printf("anytime: budget %6.1f ms -> reference value median %.4f\n", budgets_ms[bi], med.back());
+    }
+    a += "]\n}\n";
+    write(out + "/anytime.json", a);
+    j.add("anytime_value_0p1ms", med[0]);
+    j.add("anytime_value_100ms", med[6]);
+  }
+
+  // 5. State sizes.
+  j.add("state_bytes_desktop", static_cast<double>(sizeof(Controller<ProfileDesktop>)));
+  j.add("state_bytes_mcu", static_cast<double>(sizeof(Controller<ProfileMcu>)));
+  std::printf("state: desktop %zu bytes, mcu %zu bytes\n", sizeof(Controller<ProfileDesktop>),
+              sizeof(Controller<ProfileMcu>));
+  write(out + "/core.json", j.str());
+  return 0;
+}
