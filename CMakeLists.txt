@@ -16,6 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(PKS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PKS_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+option(PKS_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
 # The shared facts (URDFs, recordings) live beside the repository, never inside it.
 get_filename_component(PKS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
@@ -45,3 +46,4 @@ add_subdirectory(robots)
 add_subdirectory(core)
 add_subdirectory(tools)
 add_subdirectory(tests)
+add_subdirectory(fuzz)

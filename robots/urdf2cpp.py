@@ -401,8 +401,10 @@ def build(chain_joints):
             p_cur = [code.value('t%d_%d' % (j, r), [code.product(p_pre[r], 1.0), code.product(z[r], d)])
                      for r in range(3)]
         else:
-            s = code.add('s%d' % j, 'std::sin(q[%d])' % j, [])
-            c = code.add('c%d' % j, 'std::cos(q[%d])' % j, [])
+            # pks::math's inline sin/cos: no libm call, the same bits on every target, and the
+            # compiler shares the argument reduction of the pair.
+            s = code.add('s%d' % j, '::pks::math::sin(q[%d])' % j, [])
+            c = code.add('c%d' % j, '::pks::math::cos(q[%d])' % j, [])
             Rq = _axis_rotation(jt.axis, c, s)
             Rj = [[code.value('a%d_%d%d' % (j, r, k), [code.product(coef, x) for coef, x in Rq[r][k]])
                    for k in range(3)] for r in range(3)]
@@ -530,7 +532,7 @@ def generate(urdf_path, root, tip, name, source_label):
     jac_out = [('J[%d]' % (6 * j + r), jac[j][r]) for j in range(dof) for r in range(6)]
 
     src = [first,
-           '#include "pks_robots/%s.hpp"\n\n#include <cmath>\n#include <limits>\n\n' % name,
+           '#include "pks_robots/%s.hpp"\n\n#include <limits>\n\n#include "pks/math.hpp"\n\n' % name,
            ns_open, '\nnamespace {\n\n',
            'constexpr double kInf = std::numeric_limits<double>::infinity();\n\n',
            'constexpr const char* kJointNames[kDof] = {\n',

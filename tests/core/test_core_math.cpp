@@ -5,6 +5,7 @@
 #include <random>
 
 #include "pks/kinematics.hpp"
+#include "pks/math.hpp"
 
 #include "pks_cmocka.h"  // last: see the header
 
@@ -19,11 +20,44 @@ static void test_joint_difference_negative_unwrap(void** state) {
   assert_true(std::fabs(joint_difference(3.0, -3.0, JointType::kContinuous) + (kTwoPi - 6.0)) < 1e-15);
   // Bounded joints are never wrapped.
   assert_true(joint_difference(-3.0, 3.0, JointType::kRevolute) == -6.0);
+  // The fast wrap agrees with the exact remainder.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-1e4, 1e4);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = i % 2 ? U(rng) : U(rng) * 1e-3;
+    const double w = wrap_angle(x);
+    assert_true(w >= -kPi && w <= kPi);
+    const double e = std::remainder(x, kTwoPi);
+    assert_true(std::fabs(w - e) < 1e-11 || std::fabs(std::fabs(w - e) - kTwoPi) < 1e-11);
+  }
   for (int k = -50; k <= 50; ++k) {
     const double w = wrap_angle(0.3 + k * kTwoPi);
     assert_true(std::fabs(w - 0.3) < 1e-12);
     assert_true(w >= -kPi && w <= kPi);
   }
+}
+
+// pks::math::sincos within 2 ulp of glibc's correctly rounded sin and cos.
+static void test_sincos_accuracy(void** state) {
+  (void)state;
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  double worst = 0.0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double scale = i % 3 == 0 ? 3.9e5 : (i % 3 == 1 ? 10.0 : 1e-3);
+    const double x = U(rng) * scale;
+    double s, c;
+    math::sincos(x, &s, &c);
+    const double es = std::sin(x), ec = std::cos(x);
+    const double us = std::fabs(s - es) / (std::nextafter(std::fabs(es), 1e300) - std::fabs(es));
+    const double uc = std::fabs(c - ec) / (std::nextafter(std::fabs(ec), 1e300) - std::fabs(ec));
+    worst = std::fmax(worst, std::fmax(us, uc));
+  }
+  std::printf("sincos: worst %.2f ulp over 1e6 arguments up to 3.9e5 rad\n", worst);
+  assert_true(worst <= 2.0);
+  double s, c;
+  math::sincos(1e7, &s, &c);  // beyond the reduction's range: libm fallback
+  assert_true(s == std::sin(1e7) && c == std::cos(1e7));
 }
 
 static void test_pose_distance(void** state) {
@@ -64,6 +98,9 @@ static void test_pinv_and_nullspace_random(void** state) {
     // Idempotent, and orthogonal to the row space (min-norm solution is orthogonal to it).
     assert_true((P.project_nullspace(zn) - zn).norm() < 1e-10 * (1.0 + z.norm()));
     assert_true(std::fabs(zn.dot(qd)) < 1e-9 * (1.0 + z.norm() * qd.norm()));
+    // The one-solve form of eq. 10 equals the two-solve form, damped or not.
+    const VecN<7> f1 = P.solve(u) + P.project_nullspace(z);
+    assert_true((P.solve_with_nullspace(u, z) - f1).norm() < 1e-12 * (1.0 + f1.norm()));
     // Explicit matrix agrees with solve(), and J J^+ = I.
     const JacobianPinv<7> Jp = P.matrix();
     assert_true((Jp * u - qd).norm() < 1e-10 * (1.0 + qd.norm()));
@@ -91,6 +128,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_joint_difference_negative_unwrap),
       cmocka_unit_test(test_pose_distance),
+      cmocka_unit_test(test_sincos_accuracy),
       cmocka_unit_test(test_pinv_and_nullspace_random),
       cmocka_unit_test(test_singular_jacobian),
   };

@@ -210,7 +210,7 @@ class Controller {
       }
       case Algorithm::kGradientProjection: {
         const Vec g = manipulability_gradient<N>(ev.J, chain_.types());
-        return ev.P.solve(in.twist) + ev.P.project_nullspace(p_.gradient_gain * g);  // eq. 2
+        return ev.P.solve_with_nullspace(in.twist, p_.gradient_gain * g);  // eq. 2
       }
       case Algorithm::kPrediKCT:
         return kct_.decide(in.q, in.v, in.twist, op_, &rng_);
@@ -222,7 +222,7 @@ class Controller {
         }
         out->target = target;
         const Vec z = p_.alpha * chain_.difference(target, in.q);  // eq. 9
-        return ev.P.solve(in.twist) + ev.P.project_nullspace(z);   // eq. 10
+        return ev.P.solve_with_nullspace(in.twist, z);  // eq. 10
       }
     }
     return Vec::Zero();

@@ -64,6 +64,13 @@ class PseudoInverse {
     return z - J_.transpose() * llt_.solve(Jz);
   }
 
+  // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
+  // same algebra, damped or not). Cost 2*6*N + 6^2.
+  VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {
+    const Vec6 r = u - J_ * z;
+    return z + J_.transpose() * llt_.solve(r);
+  }
+
   // The explicit N x 6 right inverse (six single right-hand-side solves: Eigen's matrix-RHS
   // solve path references malloc). Cost 6 * (6^2 + 6*N).
   JacobianPinv<N> matrix() const {
@@ -145,7 +152,8 @@ VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
   return g;
 }
 
-// Wraps an angle to [-pi, pi]. Exact for |x| up to ~1e15 (std::remainder is exact).
+// Wraps an angle to [-pi, pi]. Identity inside one turn; within a few ulp of std::remainder
+// for |x| < 1e6 rad (cheaper: no libm call on the common path).
 double wrap_angle(double x);
 
 // a - b for two joint values; for continuous joints the shortest signed difference in

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pks/kinematics.hpp"
+#include "pks/math.hpp"
 
 namespace pks {
 
@@ -25,8 +26,10 @@ inline Mat3 rotation_exp(const Vec3& w) {
     b = 0.5 - th2 / 24.0;
   } else {
     const double th = std::sqrt(th2);
-    a = std::sin(th) / th;
-    b = (1.0 - std::cos(th)) / th2;
+    double sn, cs;
+    math::sincos(th, &sn, &cs);
+    a = sn / th;
+    b = (1.0 - cs) / th2;
   }
   return Mat3::Identity() + a * K + b * (K * K);
 }

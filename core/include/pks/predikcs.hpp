@@ -433,7 +433,7 @@ class PrediKCS {
                  ChainEval<N>* next, double* reward) const {
     const Vec6 u = op_->sample_command(cur.pose, goal, rng);
     const Vec z = p_.alpha * chain_->difference(target, *q);  // eq. 9
-    const Vec qdot = cur.P.solve(u) + cur.P.project_nullspace(z);  // eq. 10
+    const Vec qdot = cur.P.solve_with_nullspace(u, z);  // eq. 10
     plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
     chain_->evaluate(*q, p_.damping_max, p_.damping_manip_threshold, next);
     *reward = transition_reward<N>(*chain_, p_.reward, cur.pose, u, p_.dt, *next, *q);

@@ -87,7 +87,7 @@ class PrediKCT {
             cd.z(j) = mean + std::sqrt(0.5 * d * d) * rng->normal();
           }
         }
-        cd.qdot = ev.P.solve(node.u) + ev.P.project_nullspace(cd.z);
+        cd.qdot = ev.P.solve_with_nullspace(node.u, cd.z);  // eq. 2
         cd.q_next = node.q;
         cd.v_next = node.v;
         plant_step_closed<N>(plant_, cd.qdot, layer_dt_, &cd.q_next, &cd.v_next);

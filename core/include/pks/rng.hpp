@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "pks/math.hpp"
+
 namespace pks {
 
 class Rng {
@@ -50,10 +52,11 @@ class Rng {
     const double u1 = 1.0 - uniform();  // (0, 1]: log stays finite
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.28318530717958647692 * u2;
-    spare_ = r * std::sin(a);
+    double sn, cs;
+    math::sincos(6.28318530717958647692 * u2, &sn, &cs);
+    spare_ = r * sn;
     has_spare_ = true;
-    return r * std::cos(a);
+    return r * cs;
   }
 
  private:
