@@ -29,7 +29,10 @@ constexpr double kC1 = 4.16666666666666019037e-02, kC2 = -1.38888888888741095749
 constexpr double kLimit = 4.0e5;
 
 inline double reduce(double x, int* quadrant) {
-  const double k = std::floor(x * kTwoOverPi + 0.5);
+  // Round to nearest by the 1.5 * 2^52 trick: exact in round-to-nearest mode for |x| < 2^51,
+  // and no libm floor() call on targets without a rounding instruction.
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+  const double k = (x * kTwoOverPi + kMagic) - kMagic;
   *quadrant = static_cast<int>(static_cast<long>(k) & 3);
   return ((x - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
 }
@@ -52,12 +55,11 @@ inline void sincos(double x, double* s, double* c) {
   int q;
   const double r = detail::reduce(x, &q);
   const double sr = detail::ksin(r), cr = detail::kcos(r);
-  switch (q) {
-    case 0: *s = sr; *c = cr; break;
-    case 1: *s = cr; *c = -sr; break;
-    case 2: *s = -sr; *c = -cr; break;
-    default: *s = -cr; *c = sr; break;
-  }
+  // Quadrant by selects, not a switch: random angles make a switch's branches unpredictable.
+  const double a = (q & 1) ? cr : sr;
+  const double b = (q & 1) ? sr : cr;
+  *s = (q & 2) ? -a : a;
+  *c = ((q + 1) & 2) ? -b : b;
 }
 
 inline double sin(double x) {
