@@ -4,23 +4,6 @@
 
 namespace pks {
 
-double wrap_angle(double x) {
-  // Joint values are almost always within one turn: skip the division then. Otherwise
-  // subtract the nearest multiple of 2 pi. For |x| below ~1e6 rad the result is within a few
-  // ulp of the exact remainder (tests/core/test_core_math.cpp checks it against std::remainder).
-  if (x >= -kPi && x <= kPi) return x;
-  const double k = std::floor(x * (1.0 / kTwoPi) + 0.5);
-  double r = x - k * kTwoPi;
-  if (r > kPi) r -= kTwoPi;
-  if (r < -kPi) r += kTwoPi;
-  return r;
-}
-
-double joint_difference(double a, double b, JointType type) {
-  const double d = a - b;
-  return type == JointType::kContinuous ? wrap_angle(d) : d;
-}
-
 double quaternion_angle(const Quat& a, const Quat& b) {
   const Quat d = a.conjugate() * b;
   const double v = d.vec().norm();

@@ -5,7 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Cholesky>
+#include <cmath>
 #include <Eigen/Geometry>
 
 #include "pks/robot_model.hpp"
@@ -26,71 +26,111 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 6.28318530717958647692;
 
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
-// A = J J^T + lambda^2 I, without ever forming J^+ unless asked for:
+// A = J J^T + lambda^2 I (as L D L^T, lower triangle only), without forming J^+ unless asked:
 //   solve(u)           = J^T A^-1 u                      (eq. 1, or damped least squares)
 //   project_nullspace  = z - J^T A^-1 J z                (the (I - J^+ J) z of eq. 2)
-//   manipulability     = sqrt(det(J J^T))                (Yoshikawa; the undamped A)
-// Cost: factor() 6*6*N (the J J^T product) + 6^3/3 (Cholesky) flops; solve() 6*N + 6^2;
+//   manipulability     = sqrt(det(J J^T)) = sqrt(prod D) (Yoshikawa; the undamped A)
+// Cost: factor() 21*N (the lower triangle of J J^T) + 6^3/6 (LDL^T) multiply-adds and 6 divisions; solve() 6*N + 6^2;
 // project_nullspace() 2*6*N + 6^2, far cheaper than forming the NxN projector (N*N*6).
 // Lifetime: holds a copy of J; valid until the next factor().
 template <int N>
 class PseudoInverse {
  public:
-  // Factors J J^T + damping2 * I. Returns false when that matrix is not numerically positive
-  // definite (a singular J with damping2 = 0); the other calls then must not be used.
+  // Factors J J^T + damping2 * I (a hand-written 6x6 LDL^T: fixed trip counts the compiler
+  // unrolls, no pivoting needed for a symmetric positive definite matrix). Returns false when
+  // that matrix is not numerically positive definite (a singular J with damping2 = 0); the
+  // solves then must not be used.
   bool factor(const Jacobian<N>& J, double damping2 = 0.0) {
     J_ = J;
-    Mat6 A = J * J.transpose();
-    A.diagonal().array() += damping2;
-    llt_.compute(A);
     damping2_ = damping2;
-    ok_ = llt_.info() == Eigen::Success && llt_.matrixLLT().diagonal().minCoeff() > 0.0;
-    return ok_;
+    const double* j = J.data();
+    double A[6][6];
+    for (int r = 0; r < 6; ++r) {    // bound: 6 rows
+      for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
+        double acc = 0.0;
+        for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
+        A[r][c] = acc;
+      }
+      A[r][r] += damping2;
+    }
+    // LDL^T (L unit lower triangular): one division per column and no square root on the
+    // critical path, which is the sequential part of a 6x6 factorization.
+    ok_ = false;
+    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
+      double d = A[c][c];
+      for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
+      if (!(d > 0.0)) return false;
+      d_[c] = d;
+      inv_d_[c] = 1.0 / d;
+      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
+        double acc = A[r][c];
+        for (int k = 0; k < c; ++k) acc -= L_[r][k] * L_[c][k] * d_[k];  // bound: c
+        L_[r][c] = acc * inv_d_[c];
+      }
+    }
+    ok_ = true;
+    return true;
   }
   bool ok() const { return ok_; }
   double damping2() const { return damping2_; }
   const Jacobian<N>& jacobian() const { return J_; }
 
-  // J^T (J J^T + lambda^2 I)^-1 u.
-  VecN<N> solve(const Vec6& u) const {
-    Vec6 y = llt_.solve(u);
-    return J_.transpose() * y;
+  // (J J^T + lambda^2 I)^-1 b by forward and back substitution. Cost 6^2 flops.
+  Vec6 solve6(const Vec6& b) const {
+    double y[6];
+    for (int r = 0; r < 6; ++r) {  // bound: 6
+      double acc = b(r);
+      for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
+      y[r] = acc;
+    }
+    Vec6 x;
+    for (int r = 5; r >= 0; --r) {  // bound: 6
+      double acc = y[r] * inv_d_[r];
+      for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x(k);  // bound: 5 - r
+      x(r) = acc;
+    }
+    return x;
   }
+
+  // J^T (J J^T + lambda^2 I)^-1 u.
+  VecN<N> solve(const Vec6& u) const { return J_.transpose() * solve6(u); }
 
   // z - J^T (J J^T + lambda^2 I)^-1 J z. With damping2 = 0 this is the exact projection onto the
   // nullspace of J: J * result == 0 up to rounding.
   VecN<N> project_nullspace(const VecN<N>& z) const {
-    Vec6 Jz = J_ * z;
-    return z - J_.transpose() * llt_.solve(Jz);
+    const Vec6 Jz = J_ * z;
+    return z - J_.transpose() * solve6(Jz);
   }
 
   // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
   // same algebra, damped or not). Cost 2*6*N + 6^2.
   VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {
     const Vec6 r = u - J_ * z;
-    return z + J_.transpose() * llt_.solve(r);
+    return z + J_.transpose() * solve6(r);
   }
 
-  // The explicit N x 6 right inverse (six single right-hand-side solves: Eigen's matrix-RHS
-  // solve path references malloc). Cost 6 * (6^2 + 6*N).
+  // The explicit N x 6 right inverse, one column per unit right-hand side. Cost 6 * (6^2 + 6*N).
   JacobianPinv<N> matrix() const {
     JacobianPinv<N> P;
     for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      Vec6 e = Vec6::Unit(c);
-      P.col(c) = J_.transpose() * llt_.solve(e);
+      P.col(c) = J_.transpose() * solve6(Vec6::Unit(c));
     }
     return P;
   }
 
-  // sqrt(det(J J^T + damping2 I)) = product of the Cholesky factor's diagonal. Cost 6.
+  // sqrt(det(J J^T + damping2 I)) = sqrt of the product of D's diagonal. Cost 6 + one sqrt.
   double manipulability() const {
     if (!ok_) return 0.0;
-    return llt_.matrixLLT().diagonal().prod();
+    double m = 1.0;
+    for (int c = 0; c < 6; ++c) m *= d_[c];  // bound: 6
+    return std::sqrt(m);
   }
 
  private:
   Jacobian<N> J_ = Jacobian<N>::Zero();
-  Eigen::LLT<Mat6> llt_;
+  double L_[6][6] = {};  // strictly lower part used; unit diagonal implied
+  double d_[6] = {};
+  double inv_d_[6] = {};
   double damping2_ = 0.0;
   bool ok_ = false;
 };
@@ -133,8 +173,14 @@ Jacobian<N> jacobian_derivative(const Jacobian<N>& J, const JointType* types, in
 
 // Analytic gradient of Yoshikawa's manipulability m = sqrt(det(J J^T)):
 //   dm/dq_j = m * trace(J^+ dJ/dq_j),  J^+ = J^T (J J^T)^-1
-// (from d det(A) = det(A) tr(A^-1 dA) with A = J J^T). Returns the zero vector where m = 0.
-// Cost: one factor(), one matrix(), N jacobian_derivative()s and N traces: ~ 36 N^2 + 40 N flops.
+// (from d det(A) = det(A) tr(A^-1 dA) with A = J J^T). With W = A^-1 J (so J^+ = W^T) and the
+// columns of dJ/dq_j from jacobian_derivative(), the trace is sum_i W_i . dJ_i, and the triple
+// product a.(b x c) = b.(c x a) turns it into
+//   revolute j:  z_j . sum_{i>=j} (v_i x Wv_i + w_i x Ww_i)  +  v_j . sum_{i<j} (Wv_i x w_i)
+//   prismatic j:                                                 v_j . sum_{i<j} (Wv_i x w_i)
+// (v, w: linear and angular parts of J's columns), i.e. suffix and prefix sums: O(N) after the
+// N solves for W, instead of N dense dJ matrices. Returns zero where m = 0.
+// Cost: one factor(), N solve6(), ~30 N flops.
 template <int N>
 VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
                                 double* m_out = nullptr) {
@@ -144,21 +190,47 @@ VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
   const double m = ok ? P.manipulability() : 0.0;
   if (m_out) *m_out = m;
   if (!ok || !(m > 0.0)) return g;
-  const JacobianPinv<N> Jp = P.matrix();
+  Vec3 c[N], e[N];
+  for (int i = 0; i < N; ++i) {  // bound: N columns
+    const Vec6 Wi = P.solve6(J.col(i));
+    const Vec3 vi = J.template block<3, 1>(0, i), wi = J.template block<3, 1>(3, i);
+    const Vec3 wv = Wi.template head<3>(), ww = Wi.template tail<3>();
+    c[i] = vi.cross(wv) + wi.cross(ww);
+    e[i] = wv.cross(wi);
+  }
+  Vec3 prefix = Vec3::Zero();
+  Vec3 suffix[N + 1];
+  suffix[N] = Vec3::Zero();
+  for (int i = N - 1; i >= 0; --i) suffix[i] = suffix[i + 1] + c[i];  // bound: N
   for (int j = 0; j < N; ++j) {  // bound: N joints
-    const Jacobian<N> dJ = jacobian_derivative<N>(J, types, j);
-    g(j) = m * (Jp.transpose().cwiseProduct(dJ)).sum();  // tr(Jp dJ) = sum(Jp^T .* dJ)
+    const Vec3 vj = J.template block<3, 1>(0, j), zj = J.template block<3, 1>(3, j);
+    double t = vj.dot(prefix);
+    if (types[j] != JointType::kPrismatic) t += zj.dot(suffix[j]);
+    g(j) = m * t;
+    prefix += e[j];
   }
   return g;
 }
 
 // Wraps an angle to [-pi, pi]. Identity inside one turn; within a few ulp of std::remainder
-// for |x| < 1e6 rad (cheaper: no libm call on the common path).
-double wrap_angle(double x);
+// for |x| < 1e6 rad (cheaper: no libm call on the common path). Inline: it sits in every
+// rollout step.
+inline double wrap_angle(double x) {
+  if (x >= -kPi && x <= kPi) return x;
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, no libm
+  const double k = (x * (1.0 / kTwoPi) + kMagic) - kMagic;
+  double r = x - k * kTwoPi;
+  if (r > kPi) r -= kTwoPi;
+  if (r < -kPi) r += kTwoPi;
+  return r;
+}
 
 // a - b for two joint values; for continuous joints the shortest signed difference in
 // [-pi, pi] (correct for negative differences too: -6.0 rad gives +0.283, not 12.28).
-double joint_difference(double a, double b, JointType type);
+inline double joint_difference(double a, double b, JointType type) {
+  const double d = a - b;
+  return type == JointType::kContinuous ? wrap_angle(d) : d;
+}
 
 // Geodesic angle between two unit quaternions, in [0, pi]: 2 atan2(|v|, |w|) of q1^-1 q2,
 // accurate near 0 where 2 acos(|<q1,q2>|) loses half its digits.
