@@ -271,6 +271,58 @@ static void test_singularity_no_spike(void** s) {
   assert_true(worst_damped < 2.0);
 }
 
+// A huge nullspace term is shortened, never clamped joint by joint: the end-effector twist is
+// exactly the task's, the output stays inside the velocity and acceleration boxes, and with the
+// option off the same law saturates and bends the twist (so the test can fail).
+static void test_nullspace_scaling(void** s) {
+  (void)s;
+  for (int on = 1; on >= 0; --on) {
+    Params p = preset_params(Preset::kGradientProjection);
+    p.gradient_gain = 2000.0;  // a nullspace term of ~10 rad/s at this pose
+    p.nullspace_within_limits = on != 0;
+    std::unique_ptr<Ctl> c(new Ctl());
+    assert_int_equal(static_cast<int>(c->init(p, fetch())), 0);
+    Vec q;
+    q << 0.3, -0.4, 0.8, 1.2, -0.5, 0.9, 0.2;  // not planar: the gradient has a nullspace part
+    Vec6 u;
+    u << 0.03, 0.02, -0.03, 0, 0, 0;
+    StepOutput<N> out;
+    Vec prev = Vec::Zero();
+    double worst_leak = 0.0;
+    int scaled = 0, saturated = 0;
+    for (int i = 0; i < 30; ++i) {
+      c->step(input(q, u, 0.1 * (i + 1)), steps(0), &out);
+      ChainEval<N> ev;
+      c->chain().evaluate(q, 0.0, 0.0, &ev);
+      worst_leak = std::fmax(worst_leak, (ev.J * out.qdot - u).norm());
+      scaled += (out.flags & kFlagNullspaceScaled) ? 1 : 0;
+      saturated += (out.flags & kFlagSaturated) ? 1 : 0;
+      if (on) {
+        // Where the task part alone respects the acceleration box, so does the output.
+        ChainEval<N> evd;
+        c->chain().evaluate(q, p.damping_max, p.damping_manip_threshold, &evd);
+        const Vec task = evd.P.solve(u);
+        const double dv = p.accel_limit * p.period_s;
+        for (int j = 0; j < N; ++j) {
+          assert_true(std::fabs(out.qdot(j)) <= c->chain().velocity()[j] + 1e-12);
+          if (std::fabs(task(j) - prev(j)) <= dv) assert_true(std::fabs(out.qdot(j) - prev(j)) <= dv + 1e-9);
+        }
+      }
+      prev = out.qdot;  // q held: the gradient stays large, so the velocity box keeps binding
+    }
+    std::printf("nullspace scaling %s: scaled %d, saturated %d, worst twist error %.3g\n",
+                on ? "on" : "off", scaled, saturated, worst_leak);
+    if (on) {
+      assert_true(scaled > 20);
+      assert_int_equal(saturated, 0);
+      assert_true(worst_leak < 1e-9);
+    } else {
+      assert_true(saturated > 20);
+      assert_true(worst_leak > 1e-3);
+    }
+  }
+}
+
 static void test_profile_refusals(void** s) {
   (void)s;
   Params p = preset_params(Preset::kPrediKCSLong);
@@ -306,6 +358,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_window_edges),
       cmocka_unit_test(test_singularity_no_spike),
       cmocka_unit_test(test_profile_refusals),
+      cmocka_unit_test(test_nullspace_scaling),
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_property_min_norm),
       cmocka_unit_test(test_property_damped),

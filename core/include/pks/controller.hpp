@@ -32,6 +32,7 @@ enum : std::uint32_t {
   kFlagNoTarget = 1u << 4,       // PrediKCS has no arm yet: min-norm with no nullspace term
   kFlagOutsideLimits = 1u << 5,  // a bounded joint is outside its range: only motion back
   kFlagAccelLimited = 1u << 6,   // the optional output acceleration limit acted
+  kFlagNullspaceScaled = 1u << 7,  // the nullspace term was shortened to stay within limits
 };
 
 // A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
@@ -160,6 +161,10 @@ class Controller {
       out->flags |= kFlagZeroTwist;  // no nullspace drift when the operator stops
     } else {
       qdot = fast_path(in, ev, out);
+      if (p_.nullspace_within_limits && has_nullspace()) {
+        const Vec task = ev.P.solve(in.twist);
+        qdot = task + nullspace_scale(in.q, task, qdot - task, out) * (qdot - task);
+      }
     }
     if (ev.lambda2 > 0.0) out->flags |= kFlagNearSingular;
     guard(in.q, &qdot, out);
@@ -228,6 +233,56 @@ class Controller {
     return Vec::Zero();
   }
 
+  bool has_nullspace() const {
+    return p_.algorithm == Algorithm::kGradientProjection ||
+           p_.algorithm == Algorithm::kPrediKCT || p_.algorithm == Algorithm::kPrediKCS;
+  }
+
+  // Joint j's safety box: the velocity limit, and the position limit reached in one period
+  // (outside the range, only motion back). Always contains 0.
+  void safety_box(const Vec& q, int j, double* lo, double* hi, bool* outside) const {
+    *lo = -chain_.velocity()[j];
+    *hi = chain_.velocity()[j];
+    *outside = false;
+    if (!chain_.bounded(j)) return;
+    const double plo = (chain_.lower()[j] - q(j)) / p_.period_s;
+    const double phi = (chain_.upper()[j] - q(j)) / p_.period_s;
+    *outside = plo > 0.0 || phi < 0.0;
+    *hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, *hi);
+    *lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, *lo, 0.0);
+  }
+
+  // The largest s in [0, 1] such that task + s * null stays inside every joint's safety box and
+  // acceleration box (accel_limit * period around the last output), over the joints whose task
+  // part is inside them. Shortening the nullspace term keeps its direction, so the end-effector
+  // twist is untouched, where clamping joints one by one would bend it; and a switch of the
+  // nullspace target ramps in within the acceleration limit instead of jolting the arm.
+  double nullspace_scale(const Vec& q, const Vec& task, const Vec& null, StepOutput<N>* out) const {
+    double s = 1.0;
+    const double dv = p_.accel_limit * p_.period_s;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      double lo, hi;
+      bool outside;
+      safety_box(q, j, &lo, &hi, &outside);
+      const double alo = last_qdot_(j) - dv, ahi = last_qdot_(j) + dv;
+      if (task(j) >= alo && task(j) <= ahi) {
+        lo = lo > alo ? lo : alo;
+        hi = hi < ahi ? hi : ahi;
+      }
+      if (task(j) < lo || task(j) > hi) continue;  // the task alone leaves the box: the guard's job
+      if (null(j) > 0.0) {
+        const double r = (hi - task(j)) / null(j);
+        s = r < s ? r : s;
+      } else if (null(j) < 0.0) {
+        const double r = (lo - task(j)) / null(j);
+        s = r < s ? r : s;
+      }
+    }
+    if (s < 0.0) s = 0.0;
+    if (s < 1.0) out->flags |= kFlagNullspaceScaled;
+    return s;
+  }
+
   // The output guarantees. Boxes are intersected so that the safety ones win: the optional
   // acceleration box first, then velocity and position boxes (which always contain 0).
   void guard(const Vec& q, Vec* qdot, StepOutput<N>* out) const {
@@ -258,15 +313,10 @@ class Controller {
       }
     }
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      double lo = -chain_.velocity()[j], hi = chain_.velocity()[j];
-      if (chain_.bounded(j)) {
-        const double plo = (chain_.lower()[j] - q(j)) / p_.period_s;
-        const double phi = (chain_.upper()[j] - q(j)) / p_.period_s;
-        if (plo > 0.0 || phi < 0.0) out->flags |= kFlagOutsideLimits;
-        // Outside the range only motion back toward it is allowed (the box keeps 0).
-        hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, hi);
-        lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, lo, 0.0);
-      }
+      double lo, hi;
+      bool outside;
+      safety_box(q, j, &lo, &hi, &outside);
+      if (outside) out->flags |= kFlagOutsideLimits;
       const double c = plant_detail::clampd(v(j), lo, hi);
       if (c != v(j)) out->flags |= kFlagSaturated;
       v(j) = c;

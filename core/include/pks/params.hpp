@@ -79,6 +79,10 @@ struct Params {
   double damping = 0.05;                   // fixed lambda of the damped least squares baseline
   double gradient_gain = 1.0;              // k of the gradient projection baseline
   double stale_timeout_s = 0.25;
+  // Shorten the nullspace term (never the task part) so that the output stays within the
+  // velocity, position and acceleration boxes (see Controller::nullspace_scale). Off reproduces
+  // the authors' behaviour: the sum is clamped joint by joint.
+  bool nullspace_within_limits = true;
 
   // Nullspace law (eqs. 9-10) ---------------------------------------------------------------
   double alpha = 0.2;
