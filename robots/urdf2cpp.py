@@ -401,10 +401,14 @@ def build(chain_joints):
             p_cur = [code.value('t%d_%d' % (j, r), [code.product(p_pre[r], 1.0), code.product(z[r], d)])
                      for r in range(3)]
         else:
-            # pks::math's inline sin/cos: no libm call, the same bits on every target, and the
-            # compiler shares the argument reduction of the pair.
-            s = code.add('s%d' % j, '::pks::math::sin(q[%d])' % j, [])
-            c = code.add('c%d' % j, '::pks::math::cos(q[%d])' % j, [])
+            # All angles' sin/cos in one pks::math::sincos_n call (no libm, the same bits on
+            # every target, vectorised across joints), emitted once before the first use.
+            if 'sc' not in code.names:
+                code.names.add('sc')
+                code.statements.append(
+                    ('sc', 'double sn[kDof], cs[kDof];\n  ::pks::math::sincos_n<kDof>(q, sn, cs);', []))
+            s = code.add('s%d' % j, 'sn[%d]' % j, ['sc'])
+            c = code.add('c%d' % j, 'cs[%d]' % j, ['sc'])
             Rq = _axis_rotation(jt.axis, c, s)
             Rj = [[code.value('a%d_%d%d' % (j, r, k), [code.product(coef, x) for coef, x in Rq[r][k]])
                    for k in range(3)] for r in range(3)]

@@ -38,12 +38,14 @@ constexpr double kVelocity[kDof] = {1.256, 1.454, 1.571, 1.521, 1.571, 2.268, 2.
 }  // namespace
 
 void fk(const double* q, double* pos, double* rot) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double p1_0 = 0.117 * c0 + 0.119525;
   const double p1_1 = 0.117 * s0;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1;
   const double g1_02 = c0 * s1;
   const double g1_10 = s0 * c1;
@@ -51,8 +53,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p2_0 = p1_0 + 0.219 * g1_00;
   const double p2_1 = p1_1 + 0.219 * g1_10;
   const double p2_2 = -0.219 * s1 + 0.4085799999999999;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_01 = -s0 * c2 + g1_02 * s2;
   const double g2_02 = s0 * s2 + g1_02 * c2;
   const double g2_11 = c0 * c2 + g1_12 * s2;
@@ -62,8 +64,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p3_0 = p2_0 + 0.133 * g1_00;
   const double p3_1 = p2_1 + 0.133 * g1_10;
   const double p3_2 = p2_2 - 0.133 * s1;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g1_00 * c3 - g2_02 * s3;
   const double g3_02 = g1_00 * s3 + g2_02 * c3;
   const double g3_10 = g1_10 * c3 - g2_12 * s3;
@@ -73,8 +75,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p4_0 = p3_0 + 0.197 * g3_00;
   const double p4_1 = p3_1 + 0.197 * g3_10;
   const double p4_2 = p3_2 + 0.197 * g3_20;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_01 = g2_01 * c4 + g3_02 * s4;
   const double g4_02 = -g2_01 * s4 + g3_02 * c4;
   const double g4_11 = g2_11 * c4 + g3_12 * s4;
@@ -84,8 +86,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p5_0 = p4_0 + 0.1245 * g3_00;
   const double p5_1 = p4_1 + 0.1245 * g3_10;
   const double p5_2 = p4_2 + 0.1245 * g3_20;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_00 = g3_00 * c5 - g4_02 * s5;
   const double g5_02 = g3_00 * s5 + g4_02 * c5;
   const double g5_10 = g3_10 * c5 - g4_12 * s5;
@@ -95,8 +97,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p6_0 = p5_0 + 0.1385 * g5_00;
   const double p6_1 = p5_1 + 0.1385 * g5_10;
   const double p6_2 = p5_2 + 0.1385 * g5_20;
-  const double s6 = ::pks::math::sin(q[6]);
-  const double c6 = ::pks::math::cos(q[6]);
+  const double s6 = sn[6];
+  const double c6 = cs[6];
   const double g6_01 = g4_01 * c6 + g5_02 * s6;
   const double g6_02 = -g4_01 * s6 + g5_02 * c6;
   const double g6_11 = g4_11 * c6 + g5_12 * s6;
@@ -118,12 +120,14 @@ void fk(const double* q, double* pos, double* rot) {
 }
 
 void jacobian(const double* q, double* J) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double p1_0 = 0.117 * c0 + 0.119525;
   const double p1_1 = 0.117 * s0;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1;
   const double g1_02 = c0 * s1;
   const double g1_10 = s0 * c1;
@@ -131,8 +135,8 @@ void jacobian(const double* q, double* J) {
   const double p2_0 = p1_0 + 0.219 * g1_00;
   const double p2_1 = p1_1 + 0.219 * g1_10;
   const double p2_2 = -0.219 * s1 + 0.4085799999999999;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_01 = -s0 * c2 + g1_02 * s2;
   const double g2_02 = s0 * s2 + g1_02 * c2;
   const double g2_11 = c0 * c2 + g1_12 * s2;
@@ -142,8 +146,8 @@ void jacobian(const double* q, double* J) {
   const double p3_0 = p2_0 + 0.133 * g1_00;
   const double p3_1 = p2_1 + 0.133 * g1_10;
   const double p3_2 = p2_2 - 0.133 * s1;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g1_00 * c3 - g2_02 * s3;
   const double g3_02 = g1_00 * s3 + g2_02 * c3;
   const double g3_10 = g1_10 * c3 - g2_12 * s3;
@@ -153,8 +157,8 @@ void jacobian(const double* q, double* J) {
   const double p4_0 = p3_0 + 0.197 * g3_00;
   const double p4_1 = p3_1 + 0.197 * g3_10;
   const double p4_2 = p3_2 + 0.197 * g3_20;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_01 = g2_01 * c4 + g3_02 * s4;
   const double g4_02 = -g2_01 * s4 + g3_02 * c4;
   const double g4_11 = g2_11 * c4 + g3_12 * s4;
@@ -164,8 +168,8 @@ void jacobian(const double* q, double* J) {
   const double p5_0 = p4_0 + 0.1245 * g3_00;
   const double p5_1 = p4_1 + 0.1245 * g3_10;
   const double p5_2 = p4_2 + 0.1245 * g3_20;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_00 = g3_00 * c5 - g4_02 * s5;
   const double g5_10 = g3_10 * c5 - g4_12 * s5;
   const double g5_20 = g3_20 * c5 - g4_22 * s5;
@@ -236,12 +240,14 @@ void jacobian(const double* q, double* J) {
 }
 
 void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double p1_0 = 0.117 * c0 + 0.119525;
   const double p1_1 = 0.117 * s0;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1;
   const double g1_02 = c0 * s1;
   const double g1_10 = s0 * c1;
@@ -249,8 +255,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p2_0 = p1_0 + 0.219 * g1_00;
   const double p2_1 = p1_1 + 0.219 * g1_10;
   const double p2_2 = -0.219 * s1 + 0.4085799999999999;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_01 = -s0 * c2 + g1_02 * s2;
   const double g2_02 = s0 * s2 + g1_02 * c2;
   const double g2_11 = c0 * c2 + g1_12 * s2;
@@ -260,8 +266,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p3_0 = p2_0 + 0.133 * g1_00;
   const double p3_1 = p2_1 + 0.133 * g1_10;
   const double p3_2 = p2_2 - 0.133 * s1;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g1_00 * c3 - g2_02 * s3;
   const double g3_02 = g1_00 * s3 + g2_02 * c3;
   const double g3_10 = g1_10 * c3 - g2_12 * s3;
@@ -271,8 +277,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p4_0 = p3_0 + 0.197 * g3_00;
   const double p4_1 = p3_1 + 0.197 * g3_10;
   const double p4_2 = p3_2 + 0.197 * g3_20;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_01 = g2_01 * c4 + g3_02 * s4;
   const double g4_02 = -g2_01 * s4 + g3_02 * c4;
   const double g4_11 = g2_11 * c4 + g3_12 * s4;
@@ -282,8 +288,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p5_0 = p4_0 + 0.1245 * g3_00;
   const double p5_1 = p4_1 + 0.1245 * g3_10;
   const double p5_2 = p4_2 + 0.1245 * g3_20;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_00 = g3_00 * c5 - g4_02 * s5;
   const double g5_02 = g3_00 * s5 + g4_02 * c5;
   const double g5_10 = g3_10 * c5 - g4_12 * s5;
@@ -293,8 +299,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p6_0 = p5_0 + 0.1385 * g5_00;
   const double p6_1 = p5_1 + 0.1385 * g5_10;
   const double p6_2 = p5_2 + 0.1385 * g5_20;
-  const double s6 = ::pks::math::sin(q[6]);
-  const double c6 = ::pks::math::cos(q[6]);
+  const double s6 = sn[6];
+  const double c6 = cs[6];
   const double g6_01 = g4_01 * c6 + g5_02 * s6;
   const double g6_02 = -g4_01 * s6 + g5_02 * c6;
   const double g6_11 = g4_11 * c6 + g5_12 * s6;

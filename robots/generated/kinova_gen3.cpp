@@ -38,8 +38,10 @@ constexpr double kVelocity[kDof] = {1.3963, 1.3963, 1.3963, 1.3963, 1.2218, 1.22
 }  // namespace
 
 void fk(const double* q, double* pos, double* rot) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double g0_10 = -0.9999999999730151 * s0;
   const double g0_11 = -0.9999999999730151 * c0;
   const double g0_20 = -7.346410206643587e-06 * s0;
@@ -53,8 +55,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p1_0 = -0.005375 * s0;
   const double p1_1 = 0.005375 * g0_11 - 9.431321423289037e-07;
   const double p1_2 = 0.005375 * g0_21 + 0.28480999999653567;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1 + r1_01 * s1;
   const double g1_01 = -c0 * s1 + r1_01 * c1;
   const double g1_10 = g0_10 * c1 + r1_11 * s1;
@@ -70,8 +72,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p2_0 = p1_0 - 0.21038 * g1_01 - 0.006375 * r1_02;
   const double p2_1 = p1_1 - 0.21038 * g1_11 - 0.006375 * r1_12;
   const double p2_2 = p1_2 - 0.21038 * g1_21 - 0.006375 * r1_22;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_00 = g1_00 * c2 + r2_01 * s2;
   const double g2_01 = -g1_00 * s2 + r2_01 * c2;
   const double g2_10 = g1_10 * c2 + r2_11 * s2;
@@ -87,8 +89,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p3_0 = p2_0 + 0.006375 * g2_01 - 0.21038 * r2_02;
   const double p3_1 = p2_1 + 0.006375 * g2_11 - 0.21038 * r2_12;
   const double p3_2 = p2_2 + 0.006375 * g2_21 - 0.21038 * r2_22;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g2_00 * c3 + r3_01 * s3;
   const double g3_01 = -g2_00 * s3 + r3_01 * c3;
   const double g3_10 = g2_10 * c3 + r3_11 * s3;
@@ -104,8 +106,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p4_0 = p3_0 - 0.20843 * g3_01 - 0.006375 * r3_02;
   const double p4_1 = p3_1 - 0.20843 * g3_11 - 0.006375 * r3_12;
   const double p4_2 = p3_2 - 0.20843 * g3_21 - 0.006375 * r3_22;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_00 = g3_00 * c4 + r4_01 * s4;
   const double g4_01 = -g3_00 * s4 + r4_01 * c4;
   const double g4_10 = g3_10 * c4 + r4_11 * s4;
@@ -124,8 +126,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p5_0 = p4_0 + 0.00017505 * g4_01 - 0.10593 * r4_02;
   const double p5_1 = p4_1 + 0.00017505 * g4_11 - 0.10593 * r4_12;
   const double p5_2 = p4_2 + 0.00017505 * g4_21 - 0.10593 * r4_22;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_00 = r5_00 * c5 + r5_01 * s5;
   const double g5_01 = -r5_00 * s5 + r5_01 * c5;
   const double g5_10 = r5_10 * c5 + r5_11 * s5;
@@ -141,8 +143,8 @@ void fk(const double* q, double* pos, double* rot) {
   const double p6_0 = p5_0 - 0.10593 * g5_01 - 0.00017505 * r5_02;
   const double p6_1 = p5_1 - 0.10593 * g5_11 - 0.00017505 * r5_12;
   const double p6_2 = p5_2 - 0.10593 * g5_21 - 0.00017505 * r5_22;
-  const double s6 = ::pks::math::sin(q[6]);
-  const double c6 = ::pks::math::cos(q[6]);
+  const double s6 = sn[6];
+  const double c6 = cs[6];
   const double g6_00 = g5_00 * c6 + r6_01 * s6;
   const double g6_01 = -g5_00 * s6 + r6_01 * c6;
   const double g6_10 = g5_10 * c6 + r6_11 * s6;
@@ -173,8 +175,10 @@ void fk(const double* q, double* pos, double* rot) {
 }
 
 void jacobian(const double* q, double* J) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double g0_10 = -0.9999999999730151 * s0;
   const double g0_11 = -0.9999999999730151 * c0;
   const double g0_20 = -7.346410206643587e-06 * s0;
@@ -188,8 +192,8 @@ void jacobian(const double* q, double* J) {
   const double p1_0 = -0.005375 * s0;
   const double p1_1 = 0.005375 * g0_11 - 9.431321423289037e-07;
   const double p1_2 = 0.005375 * g0_21 + 0.28480999999653567;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1 + r1_01 * s1;
   const double g1_01 = -c0 * s1 + r1_01 * c1;
   const double g1_10 = g0_10 * c1 + r1_11 * s1;
@@ -205,8 +209,8 @@ void jacobian(const double* q, double* J) {
   const double p2_0 = p1_0 - 0.21038 * g1_01 - 0.006375 * r1_02;
   const double p2_1 = p1_1 - 0.21038 * g1_11 - 0.006375 * r1_12;
   const double p2_2 = p1_2 - 0.21038 * g1_21 - 0.006375 * r1_22;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_00 = g1_00 * c2 + r2_01 * s2;
   const double g2_01 = -g1_00 * s2 + r2_01 * c2;
   const double g2_10 = g1_10 * c2 + r2_11 * s2;
@@ -222,8 +226,8 @@ void jacobian(const double* q, double* J) {
   const double p3_0 = p2_0 + 0.006375 * g2_01 - 0.21038 * r2_02;
   const double p3_1 = p2_1 + 0.006375 * g2_11 - 0.21038 * r2_12;
   const double p3_2 = p2_2 + 0.006375 * g2_21 - 0.21038 * r2_22;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g2_00 * c3 + r3_01 * s3;
   const double g3_01 = -g2_00 * s3 + r3_01 * c3;
   const double g3_10 = g2_10 * c3 + r3_11 * s3;
@@ -239,8 +243,8 @@ void jacobian(const double* q, double* J) {
   const double p4_0 = p3_0 - 0.20843 * g3_01 - 0.006375 * r3_02;
   const double p4_1 = p3_1 - 0.20843 * g3_11 - 0.006375 * r3_12;
   const double p4_2 = p3_2 - 0.20843 * g3_21 - 0.006375 * r3_22;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_00 = g3_00 * c4 + r4_01 * s4;
   const double g4_01 = -g3_00 * s4 + r4_01 * c4;
   const double g4_10 = g3_10 * c4 + r4_11 * s4;
@@ -259,8 +263,8 @@ void jacobian(const double* q, double* J) {
   const double p5_0 = p4_0 + 0.00017505 * g4_01 - 0.10593 * r4_02;
   const double p5_1 = p4_1 + 0.00017505 * g4_11 - 0.10593 * r4_12;
   const double p5_2 = p4_2 + 0.00017505 * g4_21 - 0.10593 * r4_22;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_01 = -r5_00 * s5 + r5_01 * c5;
   const double g5_11 = -r5_10 * s5 + r5_11 * c5;
   const double g5_21 = -r5_20 * s5 + r5_21 * c5;
@@ -337,8 +341,10 @@ void jacobian(const double* q, double* J) {
 }
 
 void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
-  const double s0 = ::pks::math::sin(q[0]);
-  const double c0 = ::pks::math::cos(q[0]);
+  double sn[kDof], cs[kDof];
+  ::pks::math::sincos_n<kDof>(q, sn, cs);
+  const double s0 = sn[0];
+  const double c0 = cs[0];
   const double g0_10 = -0.9999999999730151 * s0;
   const double g0_11 = -0.9999999999730151 * c0;
   const double g0_20 = -7.346410206643587e-06 * s0;
@@ -352,8 +358,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p1_0 = -0.005375 * s0;
   const double p1_1 = 0.005375 * g0_11 - 9.431321423289037e-07;
   const double p1_2 = 0.005375 * g0_21 + 0.28480999999653567;
-  const double s1 = ::pks::math::sin(q[1]);
-  const double c1 = ::pks::math::cos(q[1]);
+  const double s1 = sn[1];
+  const double c1 = cs[1];
   const double g1_00 = c0 * c1 + r1_01 * s1;
   const double g1_01 = -c0 * s1 + r1_01 * c1;
   const double g1_10 = g0_10 * c1 + r1_11 * s1;
@@ -369,8 +375,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p2_0 = p1_0 - 0.21038 * g1_01 - 0.006375 * r1_02;
   const double p2_1 = p1_1 - 0.21038 * g1_11 - 0.006375 * r1_12;
   const double p2_2 = p1_2 - 0.21038 * g1_21 - 0.006375 * r1_22;
-  const double s2 = ::pks::math::sin(q[2]);
-  const double c2 = ::pks::math::cos(q[2]);
+  const double s2 = sn[2];
+  const double c2 = cs[2];
   const double g2_00 = g1_00 * c2 + r2_01 * s2;
   const double g2_01 = -g1_00 * s2 + r2_01 * c2;
   const double g2_10 = g1_10 * c2 + r2_11 * s2;
@@ -386,8 +392,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p3_0 = p2_0 + 0.006375 * g2_01 - 0.21038 * r2_02;
   const double p3_1 = p2_1 + 0.006375 * g2_11 - 0.21038 * r2_12;
   const double p3_2 = p2_2 + 0.006375 * g2_21 - 0.21038 * r2_22;
-  const double s3 = ::pks::math::sin(q[3]);
-  const double c3 = ::pks::math::cos(q[3]);
+  const double s3 = sn[3];
+  const double c3 = cs[3];
   const double g3_00 = g2_00 * c3 + r3_01 * s3;
   const double g3_01 = -g2_00 * s3 + r3_01 * c3;
   const double g3_10 = g2_10 * c3 + r3_11 * s3;
@@ -403,8 +409,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p4_0 = p3_0 - 0.20843 * g3_01 - 0.006375 * r3_02;
   const double p4_1 = p3_1 - 0.20843 * g3_11 - 0.006375 * r3_12;
   const double p4_2 = p3_2 - 0.20843 * g3_21 - 0.006375 * r3_22;
-  const double s4 = ::pks::math::sin(q[4]);
-  const double c4 = ::pks::math::cos(q[4]);
+  const double s4 = sn[4];
+  const double c4 = cs[4];
   const double g4_00 = g3_00 * c4 + r4_01 * s4;
   const double g4_01 = -g3_00 * s4 + r4_01 * c4;
   const double g4_10 = g3_10 * c4 + r4_11 * s4;
@@ -423,8 +429,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p5_0 = p4_0 + 0.00017505 * g4_01 - 0.10593 * r4_02;
   const double p5_1 = p4_1 + 0.00017505 * g4_11 - 0.10593 * r4_12;
   const double p5_2 = p4_2 + 0.00017505 * g4_21 - 0.10593 * r4_22;
-  const double s5 = ::pks::math::sin(q[5]);
-  const double c5 = ::pks::math::cos(q[5]);
+  const double s5 = sn[5];
+  const double c5 = cs[5];
   const double g5_00 = r5_00 * c5 + r5_01 * s5;
   const double g5_01 = -r5_00 * s5 + r5_01 * c5;
   const double g5_10 = r5_10 * c5 + r5_11 * s5;
@@ -440,8 +446,8 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   const double p6_0 = p5_0 - 0.10593 * g5_01 - 0.00017505 * r5_02;
   const double p6_1 = p5_1 - 0.10593 * g5_11 - 0.00017505 * r5_12;
   const double p6_2 = p5_2 - 0.10593 * g5_21 - 0.00017505 * r5_22;
-  const double s6 = ::pks::math::sin(q[6]);
-  const double c6 = ::pks::math::cos(q[6]);
+  const double s6 = sn[6];
+  const double c6 = cs[6];
   const double g6_00 = g5_00 * c6 + r6_01 * s6;
   const double g6_01 = -g5_00 * s6 + r6_01 * c6;
   const double g6_10 = g5_10 * c6 + r6_11 * s6;

@@ -62,6 +62,35 @@ inline void sincos(double x, double* s, double* c) {
   *c = ((q + 1) & 2) ? -b : b;
 }
 
+// sincos of n angles at once (n a compile-time constant): the same arithmetic as sincos(),
+// written so that the compiler vectorises the reduction and both polynomials across the angles
+// (SSE2 on any x86-64). Arguments beyond the reduction's range take the libm fallback.
+template <int n>
+inline void sincos_n(const double* x, double* s, double* c) {
+  double r[n];
+  int quad[n];
+  bool far = false;
+  for (int i = 0; i < n; ++i) {  // bound: n
+    far = far || !(std::fabs(x[i]) < detail::kLimit);
+    r[i] = detail::reduce(x[i], &quad[i]);
+  }
+  for (int i = 0; i < n; ++i) {  // bound: n
+    const double sr = detail::ksin(r[i]), cr = detail::kcos(r[i]);
+    const double a = (quad[i] & 1) ? cr : sr;
+    const double b = (quad[i] & 1) ? sr : cr;
+    s[i] = (quad[i] & 2) ? -a : a;
+    c[i] = ((quad[i] + 1) & 2) ? -b : b;
+  }
+  if (far) {
+    for (int i = 0; i < n; ++i) {  // bound: n
+      if (!(std::fabs(x[i]) < detail::kLimit)) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+      }
+    }
+  }
+}
+
 inline double sin(double x) {
   double s, c;
   sincos(x, &s, &c);
