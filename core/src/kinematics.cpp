@@ -2,13 +2,15 @@
 
 #include <cmath>
 
+#include "pks/math.hpp"
+
 namespace pks {
 
 double quaternion_angle(const Quat& a, const Quat& b) {
   const Quat d = a.conjugate() * b;
   const double v = d.vec().norm();
   const double w = std::fabs(d.w());
-  return 2.0 * std::atan2(v, w);
+  return 2.0 * math::atan2(v, w);
 }
 
 double pose_distance(const Vec3& p1, const Quat& r1, const Vec3& p2, const Quat& r2) {

@@ -60,6 +60,37 @@ static void test_sincos_accuracy(void** state) {
   assert_true(s == std::sin(1e7) && c == std::cos(1e7));
 }
 
+// pks::math::exp, log and atan2 within 1 ulp of glibc, and their special cases.
+static double ulps(double a, double e) {
+  if (a == e) return 0.0;
+  return std::fabs(a - e) / (std::nextafter(std::fabs(e), 1e308) - std::fabs(e));
+}
+
+static void test_exp_log_atan2(void** state) {
+  (void)state;
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  double we = 0, wl = 0, wa = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double x = i % 2 ? -745.0 + 1454.0 * U(rng) : 20.0 * (U(rng) - 0.5);
+    we = std::fmax(we, ulps(math::exp(x), std::exp(x)));
+    const double y = i % 3 ? std::exp(1400.0 * (U(rng) - 0.5)) : 3.0 * U(rng) + 1e-300;
+    wl = std::fmax(wl, ulps(math::log(y), std::log(y)));
+    const double a = (U(rng) - 0.5) * std::exp(40.0 * (U(rng) - 0.5));
+    const double b = (U(rng) - 0.5) * std::exp(40.0 * (U(rng) - 0.5));
+    wa = std::fmax(wa, ulps(math::atan2(a, b), std::atan2(a, b)));
+  }
+  std::printf("exp %.2f, log %.2f, atan2 %.2f ulp (worst over 1e6 arguments)\n", we, wl, wa);
+  assert_true(we <= 1.0 && wl <= 1.0 && wa <= 1.0);
+  assert_true(math::exp(0.0) == 1.0 && math::log(1.0) == 0.0);
+  assert_true(math::exp(800.0) == HUGE_VAL && math::exp(-800.0) == 0.0);
+  assert_true(math::log(0.0) == -HUGE_VAL && std::isnan(math::log(-1.0)));
+  assert_true(math::atan2(0.0, -1.0) == std::atan2(0.0, -1.0));
+  assert_true(math::atan2(-0.0, -1.0) == std::atan2(-0.0, -1.0));
+  assert_true(math::atan2(1.0, 0.0) == std::atan2(1.0, 0.0));
+  assert_true(math::atan2(0.0, 0.0) == 0.0);
+}
+
 static void test_pose_distance(void** state) {
   (void)state;
   const Vec3 p(0.1, 0.2, 0.3);
@@ -129,6 +160,7 @@ int main(void) {
       cmocka_unit_test(test_joint_difference_negative_unwrap),
       cmocka_unit_test(test_pose_distance),
       cmocka_unit_test(test_sincos_accuracy),
+      cmocka_unit_test(test_exp_log_atan2),
       cmocka_unit_test(test_pinv_and_nullspace_random),
       cmocka_unit_test(test_singular_jacobian),
   };

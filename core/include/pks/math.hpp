@@ -1,6 +1,7 @@
-// Sine and cosine for the hot loops: inline, branch-light, the same bits on every IEEE-754
-// double target compiled with -ffp-contract=off (no libm call, whose last bit differs between
-// glibc and newlib).
+// The transcendental functions the core uses (sin, cos, exp, log, atan2): inline, branch-light,
+// and the same bits on every IEEE-754 double target compiled with -ffp-contract=off (no libm
+// call, whose last bit differs between glibc and newlib). sqrt is IEEE-exact everywhere and
+// stays std::sqrt.
 //
 // Method (the classic fdlibm scheme, coefficients from its kernels __kernel_sin/__kernel_cos):
 // reduce x by k = round(x * 2/pi) with pi/2 split in three parts (Cody-Waite), so r is exact to
@@ -101,6 +102,130 @@ inline double cos(double x) {
   double s, c;
   sincos(x, &s, &c);
   return c;
+}
+
+namespace detail {
+inline double scale_pow2(double x, int k) {
+  // x * 2^k for the k this file produces (|k| < 1100), in two exact steps so that neither
+  // factor overflows or goes subnormal before the product does.
+  const int k1 = k / 2, k2 = k - k1;
+  return x * std::ldexp(1.0, k1) * std::ldexp(1.0, k2);
+}
+}  // namespace detail
+
+// e^x (fdlibm's e_exp.c scheme): x = k ln2 + r with ln2 in two parts, |r| <= ln2 / 2, then
+// the Remez rational form of e^r. Within 1 ulp of glibc over the tested range
+// (tests/core/test_core_math.cpp).
+inline double exp(double x) {
+  if (!(x == x)) return x;             // NaN
+  if (x > 709.782712893383973096) return HUGE_VAL;
+  if (x < -745.13321910194110842) return 0.0;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10,
+                   kInvLn2 = 1.44269504088896338700e+00;
+  constexpr double P1 = 1.66666666666666019037e-01, P2 = -2.77777777770155933842e-03,
+                   P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
+                   P5 = 4.13813679705723846039e-08;
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest
+  const double kd = (x * kInvLn2 + kMagic) - kMagic;
+  const int k = static_cast<int>(kd);
+  const double hi = x - kd * kLn2Hi, lo = kd * kLn2Lo;
+  const double r = hi - lo;
+  const double t = r * r;
+  const double c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+  const double y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+  return k == 0 ? y : detail::scale_pow2(y, k);
+}
+
+// Natural logarithm (fdlibm's e_log.c scheme): x = 2^k (1 + f) with sqrt(2)/2 < 1 + f <
+// sqrt(2), s = f / (2 + f), log(1 + f) = f - (f^2/2 - s (f^2/2 + R(s^2))). log(0) = -inf,
+// log(negative) = NaN.
+inline double log(double x) {
+  if (!(x > 0.0)) return x == 0.0 ? -HUGE_VAL : (x - x) / (x - x);
+  if (x == HUGE_VAL) return x;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01,
+                   Lg3 = 2.857142874366239149e-01, Lg4 = 2.222219843214978396e-01,
+                   Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
+                   Lg7 = 1.479819860511658591e-01;
+  int k;
+  double m = std::frexp(x, &k);  // x = m 2^k, m in [0.5, 1): exact
+  if (m < 0.70710678118654752440) {
+    m *= 2.0;
+    --k;
+  }
+  const double f = m - 1.0;
+  const double s = f / (2.0 + f);
+  const double z = s * s;
+  const double w = z * z;
+  const double t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
+  const double t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
+  const double R = t2 + t1;
+  const double hfsq = 0.5 * f * f;
+  const double dk = static_cast<double>(k);
+  return dk * kLn2Hi - ((hfsq - (s * (hfsq + R) + dk * kLn2Lo)) - f);
+}
+
+// atan on [0, inf) (fdlibm's s_atan.c: reduction to |t| <= 7/16 around 0, 0.5, 1, 1.5, inf,
+// then an odd polynomial).
+namespace detail {
+inline double atan_pos(double x) {
+  constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
+                             9.82793723247329054082e-01, 1.57079632679489655800e+00};
+  constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
+                             1.39033110312309984516e-17, 6.12323399573676603587e-17};
+  constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
+                             1.42857142725034663711e-01,  -1.11111104054623557880e-01,
+                             9.09088713343650656196e-02,  -7.69187620504482999495e-02,
+                             6.66107313738753120669e-02,  -5.83357013379057348645e-02,
+                             4.97687799461593236017e-02,  -3.65315727442169155270e-02,
+                             1.62858201153657823623e-02};
+  int id;
+  if (x < 0.4375) {
+    id = -1;
+  } else if (x < 1.1875) {
+    if (x < 0.6875) {
+      id = 0;
+      x = (2.0 * x - 1.0) / (2.0 + x);
+    } else {
+      id = 1;
+      x = (x - 1.0) / (x + 1.0);
+    }
+  } else if (x < 2.4375) {
+    id = 2;
+    x = (x - 1.5) / (1.0 + 1.5 * x);
+  } else {
+    id = 3;
+    x = -1.0 / x;
+  }
+  const double z = x * x;
+  const double w = z * z;
+  const double s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+  const double s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  if (id < 0) return x - x * (s1 + s2);
+  return kHi[id] - ((x * (s1 + s2) - kLo[id]) - x);
+}
+}  // namespace detail
+
+// atan2(y, x) in [-pi, pi] for finite arguments (the core never passes infinities), quadrants
+// as std::atan2, atan2(0, 0) = 0.
+inline double atan2(double y, double x) {
+  constexpr double kPiHi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
+  constexpr double kPio2Hi = 1.5707963267948965580e+00;
+  if (!(x == x) || !(y == y)) return x + y;
+  const double ay = std::fabs(y), ax = std::fabs(x);
+  if (ay == 0.0) return x >= 0.0 && !std::signbit(x) ? y : std::copysign(kPiHi, y);
+  if (ax == 0.0) return std::copysign(kPio2Hi, y);
+  // |y/x| may overflow or underflow: fdlibm's guards.
+  double z;
+  if (ay > ax * 0x1.0p60) {
+    z = kPio2Hi + 0.5 * kPiLo;
+  } else if (x < 0.0 && ay < ax * 0x1.0p-60) {
+    z = 0.0;
+  } else {
+    z = detail::atan_pos(ay / ax);
+  }
+  if (x > 0.0) return std::copysign(z, y);
+  return std::copysign(kPiHi - (z - kPiLo), y);
 }
 
 }  // namespace math

@@ -10,6 +10,7 @@
 
 #include "pks/params.hpp"
 #include "pks/pose.hpp"
+#include "pks/math.hpp"
 #include "pks/rng.hpp"
 
 namespace pks {
@@ -65,8 +66,8 @@ class OperatorModel {
       rmax = r[i] > rmax ? r[i] : rmax;
     }
     double z = 0.0;
-    for (int i = 0; i < n_goals_; ++i) z += std::exp(r[i] - rmax);  // bound: MaxGoals
-    const double log_z = rmax + std::log(z);
+    for (int i = 0; i < n_goals_; ++i) z += math::exp(r[i] - rmax);  // bound: MaxGoals
+    const double log_z = rmax + math::log(z);
     for (int i = 0; i < n_goals_; ++i) log_l_[i] += r[i] - log_z;  // log of eq. 18, into eq. 19
     normalize();
   }
@@ -131,7 +132,7 @@ class OperatorModel {
       // otherwise drift toward -inf.
       log_l_[i] -= m;
       if (log_l_[i] < -700.0) log_l_[i] = -700.0;
-      prob_[i] = std::exp(log_l_[i]);
+      prob_[i] = math::exp(log_l_[i]);
       z += prob_[i];
     }
     for (int i = 0; i < n_goals_; ++i) prob_[i] /= z;  // bound: MaxGoals

@@ -40,7 +40,7 @@ inline Vec3 rotation_log(const Mat3& R) {
   const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin(th) axis
   const double sn = 0.5 * s.norm();
   const double cs = 0.5 * (R.trace() - 1.0);
-  const double th = std::atan2(sn, cs);
+  const double th = math::atan2(sn, cs);
   if (sn < 1e-9 && cs < 0.0) {
     // Near pi: R = 2 a a^T - I + O(pi - th). Take the axis from the largest diagonal entry.
     int i = 0;
@@ -60,7 +60,7 @@ inline Vec3 rotation_log(const Mat3& R) {
 inline double rotation_angle(const Mat3& A, const Mat3& B) {
   const Mat3 M = A.transpose() * B;
   const Vec3 s(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
-  return std::atan2(0.5 * s.norm(), 0.5 * (M.trace() - 1.0));
+  return math::atan2(0.5 * s.norm(), 0.5 * (M.trace() - 1.0));
 }
 
 // The pose reached by applying the twist u (root-frame vx vy vz wx wy wz) for dt seconds to

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "pks/math.hpp"
+
 
 namespace pks {
 
@@ -60,7 +62,7 @@ class Rng {
                      d3 = 2.445134137142996e+00, d4 = 3.754408661907416e+00;
     constexpr double p_low = 0.02425;
     if (u < p_low || u > 1.0 - p_low) {
-      const double t = std::sqrt(-2.0 * std::log(u < p_low ? u : 1.0 - u));
+      const double t = std::sqrt(-2.0 * math::log(u < p_low ? u : 1.0 - u));
       const double x = (((((c1 * t + c2) * t + c3) * t + c4) * t + c5) * t + c6) /
                        ((((d1 * t + d2) * t + d3) * t + d4) * t + 1.0);
       return u < p_low ? x : -x;
