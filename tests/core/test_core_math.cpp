@@ -85,6 +85,8 @@ static void test_exp_log_atan2(void** state) {
   assert_true(math::exp(0.0) == 1.0 && math::log(1.0) == 0.0);
   assert_true(math::exp(800.0) == HUGE_VAL && math::exp(-800.0) == 0.0);
   assert_true(math::log(0.0) == -HUGE_VAL && std::isnan(math::log(-1.0)));
+  assert_true(ulps(math::log(4.9e-324), std::log(4.9e-324)) <= 1.0);  // subnormal
+  assert_true(ulps(math::log(1.7e-310), std::log(1.7e-310)) <= 1.0);
   assert_true(math::atan2(0.0, -1.0) == std::atan2(0.0, -1.0));
   assert_true(math::atan2(-0.0, -1.0) == std::atan2(-0.0, -1.0));
   assert_true(math::atan2(1.0, 0.0) == std::atan2(1.0, 0.0));

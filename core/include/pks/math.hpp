@@ -12,6 +12,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace pks {
 namespace math {
@@ -105,11 +107,18 @@ inline double cos(double x) {
 }
 
 namespace detail {
+// 2^k as a double, for -1022 <= k <= 1023, by writing the exponent field (exact, no libm).
+inline double pow2(int k) {
+  const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+// x * 2^k for the k exp() produces (|k| < 1100), in two exact steps so that neither factor
+// overflows or goes subnormal before the product does.
 inline double scale_pow2(double x, int k) {
-  // x * 2^k for the k this file produces (|k| < 1100), in two exact steps so that neither
-  // factor overflows or goes subnormal before the product does.
   const int k1 = k / 2, k2 = k - k1;
-  return x * std::ldexp(1.0, k1) * std::ldexp(1.0, k2);
+  return x * pow2(k1) * pow2(k2);
 }
 }  // namespace detail
 
@@ -147,8 +156,18 @@ inline double log(double x) {
                    Lg3 = 2.857142874366239149e-01, Lg4 = 2.222219843214978396e-01,
                    Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
                    Lg7 = 1.479819860511658591e-01;
-  int k;
-  double m = std::frexp(x, &k);  // x = m 2^k, m in [0.5, 1): exact
+  // x = m 2^k with m in [0.5, 1), from the bits (exact; subnormals first scaled by 2^54).
+  int k = 0;
+  if (x < 0x1.0p-1022) {
+    x *= 0x1.0p54;
+    k = -54;
+  }
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  k += static_cast<int>((bits >> 52) & 0x7ff) - 1022;
+  bits = (bits & 0x800fffffffffffffULL) | 0x3fe0000000000000ULL;
+  double m;
+  std::memcpy(&m, &bits, sizeof m);
   if (m < 0.70710678118654752440) {
     m *= 2.0;
     --k;
