@@ -77,6 +77,7 @@ class PrediKCS {
     count_ = 0;
     for (int i = 0; i < Profile::kMaxArms; ++i) arms_[i].alive = false;  // bound: kMaxArms
     work_.active = false;
+    draw_.active = false;
     has_best_ = false;
     best_slot_ = -1;
     pending_reeval_ = false;
@@ -94,6 +95,7 @@ class PrediKCS {
     op_ = op;
     ++cycle_;
     reeval_cursor_ = 0;
+    draw_.active = false;  // the best arm may change with the new state: draw afresh
     // Evict from the oldest end. An arm exactly tau old is still in the window.
     while (count_ > 0) {  // bound: kMaxArms
       const int tail = slot_at(0);
@@ -168,6 +170,13 @@ class PrediKCS {
   struct RolloutBuf {
     double reward[Profile::kMaxSteps];
   };
+  // A Gaussian VOO draw in progress, resumable across units.
+  struct Draw {
+    bool active = false;
+    int tries = 0;
+    Vec closest = Vec::Zero();
+    double closest_d = 0.0;
+  };
   // The arm being rolled out, resumable across calls.
   struct Work {
     bool active = false;
@@ -211,9 +220,9 @@ class PrediKCS {
       reevaluate_next();
       return;
     }
-    // 2. Roll out the arm in progress, or draw a new one.
+    // 2. Roll out the arm in progress, or draw a new one (one VOO try per unit).
     if (!work_.active) {
-      start_arm(rng);
+      voo_unit(rng);
       return;
     }
     rollout_step(rng);
@@ -333,46 +342,59 @@ class PrediKCS {
     return x;
   }
 
-  // VOO (section 4.1.2): with probability w (or with no best arm) a uniform target; otherwise a
-  // Gaussian around the best arm until one falls in its Voronoi cell, at most voo_tries tries,
-  // then the try closest to the best arm. Cost: voo_tries * O(alive arms * N).
-  Vec voo_sample(Rng* rng) {
+  // VOO (section 4.1.2): with probability w (or with no best arm) a uniform target; otherwise
+  // Gaussian samples around the best arm until one falls in its Voronoi cell, at most voo_tries
+  // tries, then the try closest to the best arm. Each Gaussian try is one unit of search (its
+  // Voronoi test costs O(alive arms * N)), so a deadline is never overshot by a whole draw.
+  void voo_unit(Rng* rng) {
+    if (pending_reeval_) {
+      pending_reeval_ = false;
+      start_arm(pending_target_);
+      return;
+    }
     const bool best_alive = has_best_ && best_slot_ >= 0 && arms_[best_slot_].alive;
-    // An empty window starts from the current configuration: the arm that keeps the joints
-    // where they are, so the search always has the "no reconfiguration" option scored.
-    if (!best_alive && count_ == 0) return q_now_;
-    if (!best_alive || rng->uniform() < p_.w) {
-      ++stats_.voo_uniform;
-      return uniform_target(rng);
-    }
-    ++stats_.voo_gaussian;
-    Vec closest = best_target_;
-    double closest_d = HUGE_VAL;
-    for (int t = 0; t < p_.voo_tries; ++t) {  // bound: voo_tries <= 64
-      Vec x;
-      for (int j = 0; j < N; ++j) x(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
-      x = clamp_target(x);
-      if (in_best_cell(x)) return x;
-      const double d = dist2(x, best_target_);
-      if (d < closest_d) {
-        closest_d = d;
-        closest = x;
+    if (!draw_.active || !best_alive) {
+      draw_.active = false;
+      // An empty window starts from the current configuration: the arm that keeps the joints
+      // where they are, so the search always has the "no reconfiguration" option scored.
+      if (!best_alive && count_ == 0) {
+        start_arm(q_now_);
+        return;
       }
+      if (!best_alive || rng->uniform() < p_.w) {
+        ++stats_.voo_uniform;
+        start_arm(uniform_target(rng));
+        return;
+      }
+      ++stats_.voo_gaussian;
+      draw_.active = true;
+      draw_.tries = 0;
+      draw_.closest = best_target_;
+      draw_.closest_d = HUGE_VAL;
     }
-    ++stats_.voo_cell_misses;
-    return closest;
+    Vec x;
+    for (int j = 0; j < N; ++j) x(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
+    x = clamp_target(x);
+    if (in_best_cell(x)) {
+      draw_.active = false;
+      start_arm(x);
+      return;
+    }
+    const double d = dist2(x, best_target_);
+    if (d < draw_.closest_d) {
+      draw_.closest_d = d;
+      draw_.closest = x;
+    }
+    if (++draw_.tries >= p_.voo_tries) {
+      draw_.active = false;
+      ++stats_.voo_cell_misses;
+      start_arm(draw_.closest);
+    }
   }
 
   // Claims the next ring slot (evicting the oldest arm when the ring is full) and starts the
   // rollouts of a new arm from the current state.
-  void start_arm(Rng* rng) {
-    Vec target;
-    if (pending_reeval_) {
-      target = pending_target_;
-      pending_reeval_ = false;
-    } else {
-      target = voo_sample(rng);
-    }
+  void start_arm(const Vec& target) {
     if (count_ == Profile::kMaxArms) evict_tail();
     const int slot = head_;
     head_ = (head_ + 1) % Profile::kMaxArms;
@@ -463,6 +485,7 @@ class PrediKCS {
   Arm arms_[Profile::kMaxArms];
   int head_ = 0, count_ = 0;
   Work work_;
+  Draw draw_;
   double now_ = 0.0;
   Vec q_now_ = Vec::Zero(), v_now_ = Vec::Zero();
   std::uint32_t cycle_ = 0;
