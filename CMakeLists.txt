@@ -36,14 +36,36 @@ if(PKS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The fuzz build instruments every library for coverage, so that libFuzzer sees the paths inside
+# the code under test, not only those of the harness (which pks_add_fuzzer links with -fsanitize=fuzzer).
+set(PKS_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs as a CTest test (make fuzz FUZZ_SECONDS=N)")
+if(PKS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 enable_testing()
 include(cmake/PksTesting.cmake)
+include(cmake/PksSubdirs.cmake)
 
 add_subdirectory(robots)
 add_subdirectory(core)
+add_subdirectory(capi)
 add_subdirectory(tools)
 add_subdirectory(tests)
 add_subdirectory(fuzz)
+# `make fuzz` builds pks_fuzzers: every executable defined under fuzz/ (none without PKS_FUZZ).
+if(NOT TARGET pks_fuzzers)  # a fuzz/ folder may have made it already
+  add_custom_target(pks_fuzzers)
+endif()
+get_property(_pks_fuzz_subdirs DIRECTORY ${CMAKE_SOURCE_DIR}/fuzz PROPERTY SUBDIRECTORIES)
+foreach(_d IN LISTS _pks_fuzz_subdirs)
+  get_property(_ts DIRECTORY ${_d} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(_t IN LISTS _ts)
+    get_target_property(_type ${_t} TYPE)
+    if(_type STREQUAL "EXECUTABLE")
+      add_dependencies(pks_fuzzers ${_t})
+    endif()
+  endforeach()
+endforeach()

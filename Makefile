@@ -1,18 +1,33 @@
 # predikcs: the front door. `make` builds everything into build/ (programs in build/bin/).
-#   make demo    installs what it misses, builds, runs the main job
+#   make demo    installs what it misses, builds, runs the main job: a quick simulated user study
+#                (docs/study.md) into build/demo/, its table printed, its figures written
+#   make study   the full simulated study (12 participants) and the replay of the real
+#                recordings into build/study/; make study-sensitivity the sensitivity runs
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
+#   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60)
+#   make install the C ABI (header, static library, CMake package, pkg-config) into PREFIX
+#   make can-test  the CAN tests (protocol, link, SocketCAN on a real kernel's vcan: this host's,
+#                or a Debian kernel under qemu); part of make test
+#   make can-demo  the closed teleoperation loop on CAN, then its frames decoded
+#   make embedded  the core and C ABI built for a Cortex-M7, run under qemu, compared bit for bit
+#                with the host, measured into docs/embedded.md; its check is part of make test
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build/asan
+FUZZ_BUILD ?= build/fuzz
+FUZZ_SECONDS ?= 60
+PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan demo bench clean regen
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
+	bench clean regen \
+	can-test can-demo embedded
 
 all: build
 
 deps:
-	@tools/deps.sh build
+	@tools/deps.sh build study
 
 $(BUILD)/CMakeCache.txt:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
@@ -26,6 +41,8 @@ $(ASAN_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 
 test-release: build
+	@tools/deps.sh can
+	@tools/deps.sh embedded
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
@@ -34,11 +51,58 @@ test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 		ctest --output-on-failure -j $(JOBS) -LE no-asan
 
-test: test-release test-asan
+$(FUZZ_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_FUZZ=ON \
+		-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPKS_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+
+# Only the fuzzers are built there (target pks_fuzzers); each runs as a CTest test (label fuzz)
+# over a working copy of its committed seed corpus, and prints executions and exec/s.
+fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
+	@tools/deps.sh test
+	cmake -S . -B $(FUZZ_BUILD) -DPKS_FUZZ_SECONDS=$(FUZZ_SECONDS) > /dev/null
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pks_fuzzers
+	cd $(FUZZ_BUILD) || exit 1; rc=0; ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+		ctest --output-on-failure -V -L fuzz > fuzz.log 2>&1 || rc=$$?; \
+		grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|Test +#|tests passed|tests failed" fuzz.log; \
+		[ $$rc -eq 0 ] || { tail -50 fuzz.log; echo "make fuzz: failed, full log in $(FUZZ_BUILD)/fuzz.log"; exit 1; }
+
+test-fuzz:
+	$(MAKE) fuzz FUZZ_SECONDS=60
+
+test: test-release test-asan test-fuzz
 	@echo "make test: all test suites passed"
 
+can-test: build
+	@tools/deps.sh can
+	cd $(BUILD) && ctest --output-on-failure -L can
+
+can-demo: build
+	@tools/deps.sh can
+	tests/can/run-can-kernel-tests.sh --build $(BUILD) --demo
+
+# The firmware build is build/embedded (cross toolchain from tools/deps.sh embedded); the host
+# twins and the instruction-counting qemu plugin come from the normal build.
+embedded: build
+	@tools/deps.sh embedded
+	/usr/bin/python3 embedded/run.py --build $(BUILD)/embedded --host-bin $(BUILD)/bin \
+		--plugin $(BUILD)/lib/pks-qemu-icount.so --jobs $(JOBS) --report docs/embedded.md
+
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# The paper's study with 4 simulated participants (at most ~5 min on 2 cores).
 demo: build
-	$(BUILD)/bin/pks-demo
+	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --participants 4 --out $(BUILD)/demo
+
+study: build
+	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --out $(BUILD)/study/fetch-paper
+	$(BUILD)/bin/pks-replay $(wildcard ../shared/data/fetch-teleop/*.bag) --out $(BUILD)/study/replay
+
+STUDY_SENSITIVITY = fetch-paper-alpha fetch-cube-near fetch-cube-far fetch-paper-100hz
+study-sensitivity: build
+	for s in $(STUDY_SENSITIVITY); do \
+	  $(BUILD)/bin/pks-study --scenario scenarios/$$s.scenario --out $(BUILD)/study/$$s || exit 1; \
+	done
 
 bench: build
 	@tools/deps.sh bench

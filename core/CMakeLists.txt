@@ -9,5 +9,9 @@ target_link_libraries(pks_core PUBLIC Eigen3::Eigen)
 # EIGEN_NO_MALLOC turns any heap use inside Eigen into an assertion failure in debug builds; the
 # link check catches it in release builds.
 target_compile_definitions(pks_core PRIVATE EIGEN_NO_MALLOC)
-target_compile_definitions(pks_core PUBLIC EIGEN_MPL2_ONLY)
+# EIGEN_DONT_VECTORIZE: Eigen's SSE2 kernels sum products and norms in another order than its
+# scalar code, which is what a Cortex-M runs; without it the host and the target differ in the
+# last bits (docs/embedded.md). The hot loops are hand-written and unaffected; alignment (and so
+# the ABI) is unchanged.
+target_compile_definitions(pks_core PUBLIC EIGEN_MPL2_ONLY EIGEN_DONT_VECTORIZE)
 target_compile_options(pks_core PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS} ${PKS_FREESTANDING_FLAGS})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages a make target needs, only those that are missing.
-# Usage: tools/deps.sh GROUP...   (groups: build test bench demo)
+# Usage: tools/deps.sh GROUP...   (groups: build test bench demo study embedded can)
 # Checks each with `dpkg -s`; runs one `apt-get update` before the first install; uses sudo only
 # when not root. Never touches a package that is already installed.
 set -euo pipefail
@@ -8,9 +8,22 @@ set -euo pipefail
 declare -A PKGS
 PKGS[build]="cmake make g++ gcc libeigen3-dev libcmocka-dev libbz2-dev python3 libbenchmark-dev \
 liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libtinyxml2-dev"
-PKGS[test]=""
+# make test also builds the fuzzers (clang with libFuzzer's runtime) and the install test uses
+# pkg-config.
+PKGS[test]="clang libclang-rt-dev pkg-config"
 PKGS[bench]="python3-numpy python3-matplotlib"
+# make can-test / can-demo: qemu boots a Debian kernel with vcan where this kernel has none
+# (tests/can/run-can-kernel-tests.sh fetches that kernel, busybox-static and can-utils with
+# apt-get download for the guest), can-utils on this host, python-can to decode the captures.
+PKGS[can]="qemu-system-x86 can-utils python3-can"
 PKGS[demo]="python3-numpy python3-scipy python3-matplotlib"
+# tools/study (pks-study, pks-replay, tests/study): Ceres for the IK-target baseline and the IK
+# reachability check (never linked into core/ or capi/), and the analysis's numpy/scipy/matplotlib.
+PKGS[study]="libceres-dev python3-numpy python3-scipy python3-matplotlib"
+# make embedded: the Cortex-M cross compiler and its C library (libstdc++ headers only: the
+# firmware links no C++ runtime) and the emulator that runs the firmware.
+PKGS[embedded]="gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi \
+libstdc++-arm-none-eabi-dev qemu-system-arm"
 
 want=()
 for g in "$@"; do

@@ -6,6 +6,9 @@ pks_add_test(NAME test_bag_reader SOURCES test_bag_reader.cpp LIBS pks_rosbag BZ
 # The recorded baseline command against J^+ u from our generated Fetch kinematics.
 pks_add_test(NAME test_bag_baseline_fixture SOURCES test_bag_baseline_fixture.cpp
              LIBS pks_rosbag pks_core pks_robots)
+# GCC 12 sees Eigen's scalar JacobiSVD path (EIGEN_DONT_VECTORIZE, from pks_core) as reading a
+# maybe-uninitialised singular value: a false positive inside Eigen, not in this test.
+target_compile_options(test_bag_baseline_fixture PRIVATE -Wno-maybe-uninitialized)
 
 # pks-bag-dump as a user runs it: summary and JSON Lines.
 add_test(NAME test_bag_dump_cli

@@ -89,6 +89,13 @@ class Controller {
                           p.tree_reward.acceleration};
     for (double x : any)  // bound: 8
       if (!std::isfinite(x)) return CoreStatus::kInvalidParameter;
+    // Ranges that keep every derived count representable (rollout steps, substeps, ramp
+    // lengths are converted to integers): a parameter outside them is invalid, not truncated.
+    if (p.dt < 1e-3 || p.plant_substep_s < 1e-5 || p.accel_limit < 1e-3 ||
+        p.tree_accel_limit < 1e-3 || p.h > 1e4 || p.tau > 1e4 || p.period_s > 1e3 ||
+        p.tree_window_s > 1e3 || p.dt / p.plant_substep_s > 1e6 ||
+        p.tree_window_s / p.plant_substep_s > 1e6 || p.k > 1000000 || p.voo_tries > 64)
+      return CoreStatus::kInvalidParameter;
     if (p.plant_substep_s > p.dt || static_cast<int>(p.algorithm) < 0 ||
         static_cast<int>(p.algorithm) > 4)
       return CoreStatus::kInvalidParameter;
@@ -160,11 +167,10 @@ class Controller {
     } else if (zero) {
       out->flags |= kFlagZeroTwist;  // no nullspace drift when the operator stops
     } else {
-      qdot = fast_path(in, ev, out);
-      if (p_.nullspace_within_limits && has_nullspace()) {
-        const Vec task = ev.P.solve(in.twist);
-        qdot = task + nullspace_scale(in.q, task, qdot - task, out) * (qdot - task);
-      }
+      Vec task, null;
+      fast_path(in, ev, out, &task, &null);
+      const double s = p_.nullspace_within_limits ? nullspace_scale(in.q, task, null, out) : 1.0;
+      qdot = task + s * null;
     }
     if (ev.lambda2 > 0.0) out->flags |= kFlagNearSingular;
     guard(in.q, &qdot, out);
@@ -183,6 +189,11 @@ class Controller {
     if (p_.algorithm != Algorithm::kPrediKCS) return 0;
     return run_search(budget);
   }
+
+  // Tells the controller what was really sent to the drives when it differs from its last
+  // output (the C ABI commands zero on a rejected call): the stale ramp and the acceleration
+  // boxes start from here. Cost O(N).
+  void set_last_output(const Vec& qdot) { last_qdot_ = qdot; }
 
   // Forgets the search window, the tree's memory and the commands (not goals, not parameters).
   void reset() {
@@ -205,37 +216,40 @@ class Controller {
                        [&b] { return b.now_ns(b.clock_ctx) >= b.deadline_ns; });
   }
 
-  Vec fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out) {
+  // The law, as its task part J^+ u and its nullspace part (I - J^+ J) z (zero for the
+  // algorithms without one): two solves with the cycle's factorization.
+  void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
+                 Vec* null) {
+    null->setZero();
     switch (p_.algorithm) {
       case Algorithm::kMinNorm:
-        return ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
-      case Algorithm::kDamped: {
+        *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
+        return;
+      case Algorithm::kDamped:
         ev.P.factor(ev.J, p_.damping * p_.damping);
-        return ev.P.solve(in.twist);
-      }
-      case Algorithm::kGradientProjection: {
-        const Vec g = manipulability_gradient<N>(ev.J, chain_.types());
-        return ev.P.solve_with_nullspace(in.twist, p_.gradient_gain * g);  // eq. 2
-      }
+        *task = ev.P.solve(in.twist);
+        return;
+      case Algorithm::kGradientProjection:
+        *task = ev.P.solve(in.twist);  // eq. 2
+        *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J, chain_.types()));
+        return;
       case Algorithm::kPrediKCT:
-        return kct_.decide(in.q, in.v, in.twist, op_, &rng_);
+        *task = ev.P.solve(in.twist);
+        *null = kct_.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
+        return;
       case Algorithm::kPrediKCS: {
+        *task = ev.P.solve(in.twist);
         Vec target;
         if (!kcs_.best(&target, nullptr)) {
           out->flags |= kFlagNoTarget;
-          return ev.P.solve(in.twist);
+          return;
         }
         out->target = target;
-        const Vec z = p_.alpha * chain_.difference(target, in.q);  // eq. 9
-        return ev.P.solve_with_nullspace(in.twist, z);  // eq. 10
+        *null = ev.P.project_nullspace(p_.alpha * chain_.difference(target, in.q));  // eqs. 9-10
+        return;
       }
     }
-    return Vec::Zero();
-  }
-
-  bool has_nullspace() const {
-    return p_.algorithm == Algorithm::kGradientProjection ||
-           p_.algorithm == Algorithm::kPrediKCT || p_.algorithm == Algorithm::kPrediKCS;
+    task->setZero();
   }
 
   // Joint j's safety box: the velocity limit, and the position limit reached in one period
@@ -250,6 +264,12 @@ class Controller {
     *outside = plo > 0.0 || phi < 0.0;
     *hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, *hi);
     *lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, *lo, 0.0);
+    // (upper - q) / T * T can round one ulp past upper - q: step the bound inward until
+    // q + bound * T stays inside (at most a few ulp; bound: 8 steps).
+    for (int i = 0; i < 8 && *hi > 0.0 && q(j) + *hi * p_.period_s > chain_.upper()[j]; ++i)
+      *hi = std::nextafter(*hi, 0.0);
+    for (int i = 0; i < 8 && *lo < 0.0 && q(j) + *lo * p_.period_s < chain_.lower()[j]; ++i)
+      *lo = std::nextafter(*lo, 0.0);
   }
 
   // The largest s in [0, 1] such that task + s * null stays inside every joint's safety box and
@@ -259,6 +279,7 @@ class Controller {
   // nullspace target ramps in within the acceleration limit instead of jolting the arm.
   double nullspace_scale(const Vec& q, const Vec& task, const Vec& null, StepOutput<N>* out) const {
     double s = 1.0;
+    if (null.isZero(0.0)) return s;
     const double dv = p_.accel_limit * p_.period_s;
     for (int j = 0; j < N; ++j) {  // bound: N joints
       double lo, hi;

@@ -59,7 +59,14 @@ class PseudoInverse {
     for (int c = 0; c < 6; ++c) {  // bound: 6 columns
       double d = A[c][c];
       for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
-      if (!(d > 0.0)) return false;
+      if (!(d > 0.0)) {
+        // Leave no indeterminate value behind (the object may still be copied).
+        for (int r = 0; r < 6; ++r) {  // bound: 6 x 6
+          d_[r] = inv_d_[r] = 0.0;
+          for (int k = 0; k < 6; ++k) L_[r][k] = 0.0;
+        }
+        return false;
+      }
       d_[c] = d;
       inv_d_[c] = 1.0 / d;
       for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
@@ -127,10 +134,12 @@ class PseudoInverse {
   }
 
  private:
-  Jacobian<N> J_ = Jacobian<N>::Zero();
-  double L_[6][6] = {};  // strictly lower part used; unit diagonal implied
-  double d_[6] = {};
-  double inv_d_[6] = {};
+  // Left uninitialised until factor(): a PseudoInverse is a per-cycle temporary, and zeroing
+  // ~130 doubles each time it is made showed up as a memset in the fast path's profile.
+  Jacobian<N> J_;
+  double L_[6][6];  // strictly lower part used; unit diagonal implied
+  double d_[6];
+  double inv_d_[6];
   double damping2_ = 0.0;
   bool ok_ = false;
 };

@@ -94,7 +94,10 @@ void plant_step_closed(const PlantLimits& L, const VecN<N>& qdot_cmd, double dur
     // reference takes the final partial step exactly onto vc, which ramp_sum models as the
     // (m+1)-th value being vc.
     const double gap = std::fabs(vc - v0);
-    long m = static_cast<long>(gap / ad);  // truncation = floor for gap >= 0 (no libm call)
+    // Truncation = floor for gap >= 0 (no libm call); compared in double first so that a huge
+    // ratio (a wild measured velocity) never reaches an out-of-range integer conversion.
+    const double md = gap / ad;
+    long m = md >= static_cast<double>(n + 1) ? n + 1 : static_cast<long>(md);
     if (m > 0 && static_cast<double>(m) * ad >= gap) --m;  // exactly divisible: step m lands on vc
     if (m > n) m = n;
     // The velocity changes sign at most once; split the sum there so that each piece moves the
@@ -104,7 +107,7 @@ void plant_step_closed(const PlantLimits& L, const VecN<N>& qdot_cmd, double dur
       // i0: the first substep whose velocity has the other sign (or is zero); the first piece is
       // substeps 1 .. i0-1. During the ramp v_i = v0 + s*i*ad; substep m+1 lands on vc.
       const double r0 = std::fabs(v0) / ad;
-      long i0 = static_cast<long>(r0);  // ceil without libm: truncate, then round up
+      long i0 = r0 >= static_cast<double>(n + 1) ? n + 1 : static_cast<long>(r0);  // ceil, no libm
       if (static_cast<double>(i0) < r0) ++i0;
       if (i0 > m + 1) i0 = m + 1;
       split = i0 - 1 < n ? i0 - 1 : n;

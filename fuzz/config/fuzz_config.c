@@ -1,0 +1,290 @@
+/* libFuzzer harness: configuration and initialisation. pks_config_default with random presets
+ * and names (unterminated ones too), then a config changed field by field (values inside,
+ * just outside and far outside their ranges, NaN, Inf, raw bits) or overwritten with raw bytes,
+ * then pks_init in memory of random size and alignment. It asserts:
+ *   - every status is one pks_init documents, and *out is NULL exactly on error;
+ *   - a refused init leaves no controller in the memory (once the memory checks passed);
+ *   - an accepted config gives a controller whose limits are the config's, that steps 20
+ *     cycles within every output guarantee (tests/capi/pks_guarantees.h), and that a second
+ *     init of the same config accepts too (init is a function of the config alone).
+ * Built with -fsanitize=fuzzer,address,undefined (fuzz/config/CMakeLists.txt). */
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fuzz_input.h"
+#include "pks_guarantees.h"
+#include "predikcs.h"
+
+static _Alignas(PKS_CONTROLLER_ALIGN) unsigned char g_mem[PKS_CONTROLLER_SIZE_DESKTOP + 64];
+
+static int64_t g_clock_t;
+static int64_t fuzz_now(void* ctx) {
+  (void)ctx;
+  g_clock_t += 777;
+  return g_clock_t;
+}
+
+/* Every double of the config, with the range its header comment documents. */
+typedef struct dfield_t {
+  size_t off;
+  double lo, hi;
+} dfield_t;
+#define DF(f, lo, hi) \
+  { offsetof(pks_config_t, f), lo, hi }
+#define RF(r)                                                                               \
+  DF(r.distance, -1e6, 1e6), DF(r.manipulability, -1e6, 1e6), DF(r.joint_limit, -1e6, 1e6), \
+      DF(r.acceleration, -1e6, 1e6), DF(r.limit_zone_rad, 0.0, 10.0)
+static const dfield_t kDoubles[] = {
+    DF(period_s, 1e-4, 10.0),
+    DF(accel_limit_rad_s2, 1e-3, 1e4),
+    DF(plant_substep_s, 1e-5, 1.0),
+    DF(stale_timeout_s, 1e-3, 3600.0),
+    DF(q_margin_rad, 1e-6, 10.0),
+    DF(twist_lin_max_m_s, 1e-6, 1e3),
+    DF(twist_ang_max_rad_s, 1e-6, 1e3),
+    DF(damping_max, 0.0, 10.0),
+    DF(damping_manip_threshold, 0.0, 10.0),
+    DF(damping, 0.0, 10.0),
+    DF(gradient_gain, 0.0, 100.0),
+    DF(op.noise_frac, 0.0, 10.0),
+    DF(op.min_speed, 0.0, 100.0),
+    DF(op.goal_dt_s, 1e-3, 100.0),
+    DF(op.line_noise, 0.0, 100.0),
+    DF(predikcs.alpha, 0.0, 100.0),
+    DF(predikcs.dt_s, 1e-3, 100.0),
+    DF(predikcs.horizon_s, 0.0, 1000.0),
+    DF(predikcs.window_s, 0.0, 1000.0),
+    DF(predikcs.voo_uniform_prob, 0.0, 1.0),
+    DF(predikcs.gamma, 0.0, 1.0),
+    DF(predikcs.voo_sigma_frac, 0.0, 10.0),
+    DF(predikcs.align_threshold_rad, 0.0, 100.0),
+    RF(predikcs.reward),
+    DF(predikct.window_s, 1e-3, 100.0),
+    DF(predikct.gamma, 0.0, 1.0),
+    DF(predikct.accel_limit_rad_s2, 1e-3, 1e4),
+    RF(predikct.reward),
+};
+typedef struct ifield_t {
+  size_t off;
+  int lo, hi;
+} ifield_t;
+#define IF(f, lo, hi) \
+  { offsetof(pks_config_t, f), lo, hi }
+static const ifield_t kInts[] = {
+    IF(profile, 0, 1),
+    IF(algorithm, 0, 4),
+    IF(limit_output_accel, 0, 1),
+    IF(clamp, 0, 1),
+    IF(op.model, 0, 1),
+    IF(predikcs.rollouts_per_arm, 1, 17),
+    IF(predikcs.voo_tries, 1, 65),
+    IF(predikct.depth, 1, 5),
+    IF(predikct.branch_q, 1, 4),
+    IF(predikct.branch_u, 1, 3),
+};
+
+static int documented_init_status(pks_status_t st) {
+  switch (st) {
+    case PKS_OK:
+    case PKS_ERR_NULL:
+    case PKS_ERR_CONFIG_VERSION:
+    case PKS_ERR_BAD_ENUM:
+    case PKS_ERR_SIZE:
+    case PKS_ERR_ALIGNMENT:
+    case PKS_ERR_UNKNOWN_ROBOT:
+    case PKS_ERR_NOT_FINITE:
+    case PKS_ERR_CONFIG_INVALID:
+    case PKS_ERR_CONFIG_LIMITS:
+    case PKS_ERR_CONFIG_EXCEEDS_PROFILE:
+      return 1;
+    default:
+      return 0;
+  }
+}
+
+static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuzz_src_t* s) {
+  pks_checker_t k;
+  pks_robot_info_t info;
+  double q[PKS_MAX_DOF], now = 0.0;
+  int i, j;
+  PKS_FUZZ_CHECK(pks_checker_begin(&k, c, cfg) == 0, "robot info");
+  PKS_FUZZ_CHECK(pks_get_robot_info(c, &info) == PKS_OK, "robot info");
+  for (j = 0; j < info.dof; ++j) {
+    /* The limits in use are the config's (narrowing honoured, never widened). */
+    PKS_FUZZ_CHECK(info.limits[j].velocity_max == cfg->limits[j].velocity_max, "velocity limit");
+    if (info.joint_type[j] != PKS_JOINT_CONTINUOUS) {
+      PKS_FUZZ_CHECK(info.limits[j].lower == cfg->limits[j].lower &&
+                         info.limits[j].upper == cfg->limits[j].upper,
+                     "position limits");
+      PKS_FUZZ_CHECK(info.limits[j].lower >= info.urdf_limits[j].lower &&
+                         info.limits[j].upper <= info.urdf_limits[j].upper &&
+                         info.limits[j].velocity_max <= info.urdf_limits[j].velocity_max,
+                     "limits widened");
+    }
+    q[j] = info.joint_type[j] == PKS_JOINT_CONTINUOUS
+               ? 0.0
+               : info.limits[j].lower +
+                     (info.limits[j].upper - info.limits[j].lower) * (fz_u8(s) / 255.0);
+  }
+  for (i = 0; i < 20; ++i) {
+    pks_input_t in;
+    pks_output_t out;
+    pks_budget_t b = {20, 0};
+    pks_status_t st;
+    const char* why;
+    memset(&in, 0, sizeof(in));
+    in.dof = PKS_MAX_DOF;
+    memcpy(in.q_rad, q, sizeof(q));
+    now += cfg->period_s;
+    in.now_s = now;
+    in.twist_time_s = i < 15 ? now : 0.0; /* then stale */
+    in.twist_lin_m_s[i % 3] = (fz_u8(s) - 128.0) / 128.0 * 0.3;
+    in.twist_ang_rad_s[(i + 1) % 3] = (fz_u8(s) - 128.0) / 128.0 * 0.5;
+    if (!(sqrt(in.twist_lin_m_s[i % 3] * in.twist_lin_m_s[i % 3]) <= cfg->twist_lin_max_m_s))
+      in.twist_lin_m_s[i % 3] = 0.0;
+    if (!(sqrt(in.twist_ang_rad_s[(i + 1) % 3] * in.twist_ang_rad_s[(i + 1) % 3]) <=
+          cfg->twist_ang_max_rad_s))
+      in.twist_ang_rad_s[(i + 1) % 3] = 0.0;
+    st = pks_step(c, &in, &b, &out);
+    if (st != PKS_OK) {
+      fprintf(stderr, "cycle %d: %s\n", i, pks_status_str(st));
+      PKS_FUZZ_CHECK(st == PKS_OK, "a valid input to an accepted config");
+    }
+    why = pks_checker_step(&k, &in, st, &out);
+    if (why != NULL) {
+      fprintf(stderr, "cycle %d: %s\n", i, why);
+      abort();
+    }
+    for (j = 0; j < PKS_MAX_DOF; ++j) q[j] += out.qdot_rad_s[j] * cfg->period_s;
+    if (i % 5 == 4) PKS_FUZZ_CHECK(pks_search(c, &b, NULL) == PKS_OK, "search");
+  }
+  {
+    pks_diagnostics_t d;
+    PKS_FUZZ_CHECK(pks_get_diagnostics(c, &d) == PKS_OK, "diagnostics");
+    PKS_FUZZ_CHECK(d.guard_faults == 0 && d.rejected_calls == 0 && d.steps == 20, "counters");
+  }
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
+int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  pks_fuzz_src_t src = {data, size};
+  pks_fuzz_src_t* s = &src;
+  pks_config_t cfg, copy;
+  pks_controller_t* c = (pks_controller_t*)&cfg;
+  char name[PKS_ROBOT_NAME_MAX + 8];
+  const uint8_t head = fz_u8(s);
+  const int preset = fz_int(s, -1, PKS_PRESET_COUNT);
+  size_t offset = 0, msize = sizeof(g_mem) - 64;
+  pks_status_t st;
+  int i;
+
+  /* 1. Defaults: a compiled-in robot, or a random (possibly unterminated) name. */
+  if (head & 1) {
+    memset(name, 0, sizeof(name));
+    for (i = 0; i < (int)sizeof(name) - 1; ++i) name[i] = (char)fz_u8(s);
+  } else {
+    const char* n = pks_robot_name(fz_u8(s) % pks_robot_count());
+    strcpy(name, n);
+  }
+  st = pks_config_default(&cfg, preset, name);
+  if (st != PKS_OK) {
+    PKS_FUZZ_CHECK(st == PKS_ERR_BAD_ENUM || st == PKS_ERR_UNKNOWN_ROBOT, "config_default status");
+    PKS_FUZZ_CHECK(cfg.version == 0, "a failed pks_config_default leaves a zeroed config");
+    st = pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper");
+    PKS_FUZZ_CHECK(st == PKS_OK, "config_default");
+  }
+
+  /* Mostly the small profile: a desktop init constructs 7.5 MiB, which would dominate. */
+  if (fz_u8(s) >= 32) cfg.profile = PKS_PROFILE_MCU;
+
+  /* 2. Changes: raw bytes over the struct, or field by field. */
+  if ((head & 6) == 6) {
+    const uint32_t version = cfg.version;
+    const size_t n = s->n < sizeof(cfg) ? s->n : sizeof(cfg);
+    memcpy(&cfg, s->p, n);
+    s->p += n;
+    s->n -= n;
+    if (fz_u8(s) < 224) cfg.version = version;
+  } else {
+    const int changes = fz_u8(s) % 12;
+    for (i = 0; i < changes; ++i) {
+      const uint8_t what = fz_u8(s);
+      if (what < 150) {
+        const dfield_t* f = &kDoubles[what % (sizeof(kDoubles) / sizeof(kDoubles[0]))];
+        const double v = fz_num(s, f->lo, f->hi);
+        memcpy((unsigned char*)&cfg + f->off, &v, sizeof(v));
+      } else if (what < 200) {
+        const ifield_t* f = &kInts[what % (sizeof(kInts) / sizeof(kInts[0]))];
+        const int32_t v = fz_int(s, f->lo - 1, f->hi + 1);
+        memcpy((unsigned char*)&cfg + f->off, &v, sizeof(v));
+      } else if (what < 240) {
+        /* Narrow (or widen) one joint's limits. */
+        pks_joint_limits_t* l = &cfg.limits[fz_u8(s) % PKS_MAX_DOF];
+        const double span = isfinite(l->upper - l->lower) ? l->upper - l->lower : 6.0;
+        switch (fz_u8(s) % 4) {
+          case 0:
+            l->lower = fz_num(s, l->lower - 0.1 * span, l->lower + 0.5 * span);
+            break;
+          case 1:
+            l->upper = fz_num(s, l->upper - 0.5 * span, l->upper + 0.1 * span);
+            break;
+          case 2:
+            l->velocity_max = fz_num(s, 0.0, 1.2 * l->velocity_max);
+            break;
+          default:
+            l->lower = fz_special(s);
+            break;
+        }
+      } else if (what < 250) {
+        cfg.seed = fz_u64(s);
+      } else {
+        cfg.robot[fz_u8(s) % PKS_ROBOT_NAME_MAX] = (char)fz_u8(s);
+      }
+    }
+  }
+  /* The port's pointers are never raw bytes. */
+  cfg.port.now_ns = (head & 8) ? fuzz_now : NULL;
+  cfg.port.ctx = NULL;
+
+  /* 3. Memory: mostly right, sometimes short or misaligned. */
+  if ((head & 0x30) == 0x30) offset = fz_u8(s) % 17;
+  if ((head & 0xc0) == 0xc0) msize = fz_u16(s) * (size_t)fz_u8(s);
+  if (msize > sizeof(g_mem) - offset) msize = sizeof(g_mem) - offset;
+  copy = cfg;
+  /* A controller lives in the memory before, so that invalidation can be observed. */
+  {
+    pks_config_t base;
+    pks_controller_t* prev = NULL;
+    PKS_FUZZ_CHECK(pks_config_default(&base, PKS_PRESET_MIN_NORM, "fetch_gripper") == PKS_OK, "");
+    base.profile = PKS_PROFILE_MCU;
+    PKS_FUZZ_CHECK(pks_init(g_mem + offset, msize, &base, &prev) == PKS_OK || offset % 16 != 0 ||
+                       msize < PKS_CONTROLLER_SIZE_MCU,
+                   "base init");
+  }
+  st = pks_init(g_mem + offset, msize, &cfg, &c);
+  PKS_FUZZ_CHECK(documented_init_status(st), "pks_init returned an undocumented status");
+  PKS_FUZZ_CHECK(memcmp(&cfg, &copy, sizeof(cfg)) == 0, "pks_init changed the config");
+  if (st != PKS_OK) {
+    pks_diagnostics_t d;
+    PKS_FUZZ_CHECK(c == NULL, "*out is NULL on error");
+    if (st != PKS_ERR_NULL && st != PKS_ERR_CONFIG_VERSION && st != PKS_ERR_SIZE &&
+        st != PKS_ERR_ALIGNMENT &&
+        !(st == PKS_ERR_BAD_ENUM && (cfg.profile < 0 || cfg.profile > 1)))
+      PKS_FUZZ_CHECK(
+          pks_get_diagnostics((pks_controller_t*)(g_mem + offset), &d) == PKS_ERR_NOT_INITIALISED,
+          "a refused init leaves no controller behind");
+    return 0;
+  }
+  PKS_FUZZ_CHECK(c == (pks_controller_t*)(g_mem + offset), "the controller is the memory");
+  PKS_FUZZ_CHECK(offset % PKS_CONTROLLER_ALIGN == 0 && msize >= pks_controller_size(cfg.profile),
+                 "accepted bad memory");
+  run_controller(c, &cfg, s);
+  /* The same config again: accepted again. */
+  st = pks_init(g_mem + offset, msize, &cfg, &c);
+  PKS_FUZZ_CHECK(st == PKS_OK, "a config accepted once is accepted again");
+  return 0;
+}
