@@ -1,0 +1,83 @@
+// A short study run is deterministic: the same seed gives bit-identical results whether it runs
+// on one worker thread or two (every trial's generators depend on seed, participant, task and
+// attempt only), and another seed gives other results.
+#include <cstdio>
+#include <string>
+
+#include "pks_study/sim.hpp"
+
+#include "pks_cmocka.h"  // last: see the header
+
+namespace {
+
+const char* kShort =
+    "pks-scenario 1\n"
+    "robot fetch_gripper\n"
+    "root_offset -0.086875 0 0.37743\n"
+    "start_q 0 -1.0 0 0.95 0 1.06 0\n"
+    "pose a 0.75 0.10 0.75 0 58 0\n"
+    "pose b 0.75 0.10 0.75 0 58 20\n"
+    "goal a\n"
+    "goal b\n"
+    "task t\n"
+    "  portion p\n"
+    "    move m1 a\n"
+    "    gripper g close 0.3\n"
+    "    move m2 b\n"
+    "end\n"
+    "participants 2\n"
+    "operator crossover uniform 0.5 0.9\n"
+    "operator noise uniform 0.05 0.2\n"
+    "budget_steps 200\n"
+    "controller min-norm min-norm\n"
+    "controller predikcs-long predikcs-long\n"
+    "controller ik-target ik-target\n"
+    "controller predikct predikct\n";
+
+bool same(const pks_study::StudyResult& a, const pks_study::StudyResult& b) {
+  if (a.trials.size() != b.trials.size() || a.hea_threshold != b.hea_threshold) return false;
+  for (size_t i = 0; i < a.trials.size(); ++i) {
+    const pks_study::TrialResult &x = a.trials[i], &y = b.trials[i];
+    if (x.participant != y.participant || x.controller != y.controller || x.success != y.success ||
+        x.time_s != y.time_s || x.metrics.path != y.metrics.path ||
+        x.metrics.joint != y.metrics.joint || x.metrics.local_error != y.metrics.local_error ||
+        x.metrics.errors != y.metrics.errors || x.search_units != y.search_units ||
+        a.hea[i] != b.hea[i])
+      return false;
+  }
+  return true;
+}
+
+void test_deterministic(void** state) {
+  (void)state;
+  const pks_study::Scenario sc = pks_study::parse_scenario(kShort, "short.scenario", ".");
+  pks_study::StudyOptions o;
+  o.seed = 42;
+  o.progress = false;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(o.seed));
+  o.jobs = 1;
+  const pks_study::StudyResult a = pks_study::run_study(sc, o);
+  o.jobs = 2;
+  const pks_study::StudyResult b = pks_study::run_study(sc, o);
+  assert_int_equal(a.trials.size(), 2 * 1 * 4);
+  for (const auto& t : a.trials) {
+    std::printf("participant %d controller %d: success %d, %.2f s, local error %.6f, %lld units\n",
+                t.participant, t.controller, t.success, t.time_s, t.metrics.local_error,
+                static_cast<long long>(t.search_units));
+    assert_true(t.success);
+    assert_true(t.metrics.errors.size() > 0);
+  }
+  // PrediKCS spent its budget: 200 units per 10 Hz cycle.
+  assert_true(a.trials[1].search_units > 40 * 200);  // ~5 s at 10 Hz, 200 units per cycle
+  assert_true(same(a, b));
+  o.seed = 43;
+  const pks_study::StudyResult c = pks_study::run_study(sc, o);
+  assert_false(same(a, c));
+}
+
+}  // namespace
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_deterministic)};
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}

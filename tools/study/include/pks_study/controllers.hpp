@@ -1,0 +1,68 @@
+// The controllers the study compares, behind one interface shaped like the C ABI's cycle
+// (capi/include/predikcs.h): goals in, then per cycle joint state + twist + gripper event in,
+// joint velocities out, with plain arrays.
+//
+// The core's controllers are reached through ONE file, src/core_adapter.cpp, so that moving to
+// the C ABI is a local change there. The IK-target baseline (src/ik_target.cpp) uses Ceres and
+// therefore lives here in tools/, never in core/ or capi/.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pks/pose.hpp"
+#include "pks/robot_model.hpp"
+#include "pks_study/scenario.hpp"
+
+namespace pks_study {
+
+struct CycleIn {
+  const double* q;       // 7 measured joint positions, rad
+  const double* v;       // 7 measured joint velocities, rad/s
+  const double* twist;   // vx vy vz (m/s) wx wy wz (rad/s), root frame
+  double twist_time_s;   // when the twist was issued
+  double now_s;
+  bool gripper_event;    // a gripper command since the last cycle (resets the goal belief)
+  std::int64_t budget_steps = -1;  // search units for this cycle; < 0: the configured budget
+};
+
+struct CycleStats {
+  std::int64_t search_units = 0;
+  std::uint32_t flags = 0;           // the core's output flags (pks/controller.hpp kFlag*)
+  bool nullspace_scaled = false;     // the nullspace term was shortened to fit the limits
+  bool has_target = false;           // PrediKCS: a nullspace target q* is in use
+  double target[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+
+class TwistController {
+ public:
+  virtual ~TwistController() = default;
+  // Goals of the goal-based operator model (root frame). Ignored by controllers without one.
+  virtual void set_goals(const std::vector<pks::Pose>& goals) = 0;
+  // One control cycle: writes 7 joint velocities.
+  virtual void step(const CycleIn& in, double* qdot, CycleStats* stats) = 0;
+};
+
+// Everything a controller needs to be built: its spec, the robot, the control period and the
+// default per-cycle search budget (a spec's budget_steps overrides it), and the seed.
+struct ControllerSetup {
+  ControllerSpec spec;
+  const pks::RobotModel* robot = nullptr;
+  double period_s = 0.1;
+  std::int64_t budget_steps = 0;
+  std::uint64_t seed = 1;
+};
+
+// Builds any kind listed by controller_kinds(). Throws std::runtime_error on a bad spec.
+std::unique_ptr<TwistController> make_controller(const ControllerSetup& s);
+
+// The two factories behind make_controller.
+std::unique_ptr<TwistController> make_core_controller(const ControllerSetup& s);
+std::unique_ptr<TwistController> make_ik_target_controller(const ControllerSetup& s);
+
+// The value of a spec parameter, or `def`.
+double spec_param(const ControllerSpec& s, const std::string& key, double def);
+
+}  // namespace pks_study

@@ -1,0 +1,374 @@
+#include "pks_study/sim.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "pks/plant.hpp"
+#include "pks_robots/registry.hpp"
+#include "pks_study/controllers.hpp"
+
+namespace pks_study {
+
+namespace {
+
+const pks::RobotModel& robot_of(const Scenario& sc) {
+  const pks::RobotModel* m = pks::robots::find(sc.robot.c_str());
+  if (m == nullptr) throw ScenarioError(sc.file + ": unknown robot '" + sc.robot + "'");
+  return *m;
+}
+
+pks::Pose fk_pose(const pks::RobotModel& robot, const Vec7& q) {
+  pks::Pose p;
+  double rot[9];
+  robot.fk(q.data(), p.p.data(), rot);
+  p.R = Eigen::Map<const pks::Mat3>(rot);
+  return p;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task,
+                          const ControllerSpec& spec, std::uint64_t seed, int participant,
+                          int attempt) {
+  const pks::RobotModel& robot = robot_of(sc);
+  const std::uint64_t p = static_cast<std::uint64_t>(participant);
+  const std::uint64_t tk = static_cast<std::uint64_t>(task);
+  const std::uint64_t at = static_cast<std::uint64_t>(attempt);
+  ControllerSetup cs;
+  cs.spec = spec;
+  cs.robot = &robot;
+  cs.period_s = 1.0 / sc.control_hz;
+  cs.budget_steps = sc.budget_steps;
+  cs.seed = mix_seed(seed, 0xc0171ULL, p, tk * 16 + at);
+  auto ctl = make_controller(cs);
+  std::vector<pks::Pose> goals;
+  for (const std::string& g : sc.goals) goals.push_back(sc.root_pose(g));
+  ctl->set_goals(goals);
+
+  const double dt = 1.0 / sc.plant_hz;
+  const int op_div = sc.plant_ticks_per(sc.operator_hz);
+  const int rec_div = sc.plant_ticks_per(sc.record_hz);
+  const int ctl_div = sc.plant_ticks_per(sc.control_hz);
+  const int delay_ticks = static_cast<int>(std::lround(op.delay * sc.plant_hz));
+  SimOperator oper(op, sc, sc.tasks[task], op_div * dt, mix_seed(seed, 0x09e7ULL, p, tk * 16 + at));
+
+  pks::PlantLimits L{robot.lower, robot.upper, robot.velocity, robot.joint_types, sc.accel_limit, dt};
+  Vec7 q, v = Vec7::Zero(), qdot = Vec7::Zero();
+  for (int j = 0; j < 7; ++j) q(j) = sc.start_q[j];
+  pks::Vec6 u = pks::Vec6::Zero();
+  double u_time = 0.0;
+  bool event = false;
+  std::vector<pks::Pose> seen_hist;  // every plant tick's pose, for the operator's delay
+  double last_target[7] = {0, 0, 0, 0, 0, 0, 0};
+  bool have_target = false;
+  AttemptResult res;
+  const long max_ticks = static_cast<long>(std::ceil(
+      (sc.portion_timeout_s * static_cast<double>(sc.tasks[task].portions.size()) + 1.0) * sc.plant_hz));
+  for (long k = 0; k <= max_ticks; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    seen_hist.push_back(fk_pose(robot, q));
+    if (k % op_div == 0) {
+      const long idx = std::max(0L, k - delay_ticks);
+      const OperatorCommand cmd = oper.update(t, seen_hist[static_cast<size_t>(idx)]);
+      u = cmd.u;
+      u_time = t;
+      event = event || cmd.gripper_event;
+      if (cmd.done) {
+        res.samples.push_back(Sample{t, q, pks::Vec6::Zero()});
+        res.phase.push_back("done");
+        res.success = true;
+        res.duration_s = t;
+        break;
+      }
+    }
+    if (t - oper.portion_start() > sc.portion_timeout_s) {
+      res.samples.push_back(Sample{t, q, u});
+      res.phase.push_back(oper.phase_name());
+      res.success = false;
+      res.failed_portion = oper.portion_name();
+      res.duration_s = t;
+      break;
+    }
+    if (k % rec_div == 0) {
+      res.samples.push_back(Sample{t, q, u});
+      res.phase.push_back(oper.phase_name());
+    }
+    if (k % ctl_div == 0) {
+      CycleIn in{q.data(), v.data(), u.data(), u_time, t, event, -1};
+      CycleStats st;
+      ctl->step(in, qdot.data(), &st);
+      res.search_units += st.search_units;
+      ++res.cycles;
+      res.scaled_cycles += st.nullspace_scaled ? 1 : 0;
+      if (st.has_target) {
+        bool same = have_target;
+        for (int j = 0; j < 7; ++j) same = same && st.target[j] == last_target[j];
+        res.target_switches += same ? 0 : 1;
+        for (int j = 0; j < 7; ++j) last_target[j] = st.target[j];
+        have_target = true;
+      }
+      event = false;
+    }
+    pks::plant_step_closed<7>(L, qdot, dt, &q, &v);
+  }
+  res.detours = oper.detours();
+  res.mode_switches = oper.mode_switches();
+  return res;
+}
+
+TrialResult run_trial(const Scenario& sc, const OperatorParams& op, int task, int controller,
+                      std::uint64_t seed, int participant) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pks::RobotModel& robot = robot_of(sc);
+  TrialResult tr;
+  tr.participant = participant;
+  tr.task = task;
+  tr.controller = controller;
+  std::vector<AttemptResult> failed;
+  for (int a = 0; a < sc.attempts; ++a) {
+    AttemptResult ar = run_attempt(sc, op, task, sc.controllers[controller], seed, participant, a);
+    tr.detours += ar.detours;
+    tr.mode_switches += ar.mode_switches;
+    tr.search_units += ar.search_units;
+    tr.cycles += ar.cycles;
+    tr.scaled_cycles += ar.scaled_cycles;
+    tr.target_switches += ar.target_switches;
+    if (ar.success) {
+      tr.success = true;
+      tr.time_s = ar.duration_s;
+      tr.metrics = measure(ar.samples, robot);
+      break;
+    }
+    ++tr.failures;
+    failed.push_back(std::move(ar));
+  }
+  if (!tr.success) {
+    // Every attempt failed: the failed trajectories, concatenated (no step joins them).
+    for (const AttemptResult& ar : failed) {
+      const TrajectoryMetrics m = measure(ar.samples, robot);
+      tr.time_s += ar.duration_s;
+      tr.metrics.path += m.path;
+      tr.metrics.joint += m.joint;
+      tr.metrics.local_error += m.local_error;
+      tr.metrics.idle += m.idle;
+      tr.metrics.errors.insert(tr.metrics.errors.end(), m.errors.begin(), m.errors.end());
+    }
+  }
+  tr.wall_s = seconds_since(t0);
+  return tr;
+}
+
+std::vector<Reachability> check_scenario_reachable(const Scenario& sc, bool throw_if_unreachable) {
+  const pks::RobotModel& robot = robot_of(sc);
+  std::vector<std::string> names;
+  auto add = [&](const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  for (const Task& t : sc.tasks)
+    for (const Portion& p : t.portions)
+      for (const Phase& ph : p.phases)
+        if (ph.kind == Phase::Kind::kMove) add(ph.pose);
+  for (const std::string& g : sc.goals) add(g);
+  Vec7 q0;
+  for (int j = 0; j < 7; ++j) q0(j) = sc.start_q[j];
+  std::vector<Reachability> out;
+  for (size_t i = 0; i < names.size(); ++i) {
+    Reachability r = check_reachable(robot, names[i], sc.root_pose(names[i]), q0, 16,
+                                     mix_seed(0x1c0ULL, i));
+    if (throw_if_unreachable && !(r.error < 1e-6))
+      throw ScenarioError(sc.file + ": pose '" + names[i] + "' is not reachable (best IK error " +
+                          std::to_string(r.error) + " after " + std::to_string(r.starts) +
+                          " starts)");
+    out.push_back(r);
+  }
+  return out;
+}
+
+StudyResult run_study(const Scenario& sc, const StudyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyResult r;
+  const int np = opt.participants > 0 ? opt.participants : sc.population.participants;
+  for (int i = 0; i < np; ++i) r.operators.push_back(draw_operator(sc.population, opt.seed, i));
+  r.reach = check_scenario_reachable(sc, true);
+  const int nt = static_cast<int>(sc.tasks.size());
+  const int nc = static_cast<int>(sc.controllers.size());
+  struct Item {
+    int p, t, c;
+  };
+  std::vector<Item> items;
+  // The costliest controllers (search) first, so that the two workers finish together.
+  std::vector<int> order(static_cast<size_t>(nc));
+  for (int c = 0; c < nc; ++c) order[static_cast<size_t>(c)] = c;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    auto cost = [&](int c) {
+      const std::string& k = sc.controllers[static_cast<size_t>(c)].kind;
+      return k.rfind("predikcs", 0) == 0 ? 0 : (k == "predikct" || k == "ik-target" ? 1 : 2);
+    };
+    return cost(a) < cost(b);
+  });
+  for (int c : order)
+    for (int p = 0; p < np; ++p)
+      for (int t = 0; t < nt; ++t) items.push_back({p, t, c});
+  r.trials.assign(items.size(), TrialResult());
+  std::vector<TrialResult> by_item(items.size());
+  std::atomic<size_t> next(0);
+  std::atomic<size_t> done(0);
+  std::mutex mu;
+  std::string error;
+  auto progress = [&](size_t d) {
+    if (!opt.progress) return;
+    const double el = seconds_since(t0);
+    const double frac = static_cast<double>(d) / static_cast<double>(items.size());
+    const int width = 40;
+    const int fill = static_cast<int>(frac * width);
+    std::string bar(static_cast<size_t>(fill), '#');
+    bar.resize(static_cast<size_t>(width), '.');
+    const double eta = d > 0 ? el / frac - el : 0.0;
+    std::fprintf(stderr, "\r  [%s] %zu/%zu trials  %.0f s elapsed, ~%.0f s left   ", bar.c_str(), d,
+                 items.size(), el, eta);
+    if (d == items.size()) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+  progress(0);
+  auto worker = [&]() {
+    for (;;) {
+      const size_t i = next.fetch_add(1);
+      if (i >= items.size()) return;
+      try {
+        const Item& it = items[i];
+        by_item[i] = run_trial(sc, r.operators[static_cast<size_t>(it.p)], it.t, it.c, opt.seed, it.p);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lk(mu);
+        if (error.empty()) error = e.what();
+        next.store(items.size());
+        return;
+      }
+      const size_t d = done.fetch_add(1) + 1;
+      std::lock_guard<std::mutex> lk(mu);
+      progress(d);
+    }
+  };
+  const int jobs = std::max(1, opt.jobs);
+  std::vector<std::thread> th;
+  for (int j = 1; j < jobs; ++j) th.emplace_back(worker);
+  worker();
+  for (auto& x : th) x.join();
+  if (!error.empty()) throw std::runtime_error(error);
+  // Participant, task, controller order, whatever the schedule.
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    r.trials[static_cast<size_t>((it.p * nt + it.t) * nc + it.c)] = std::move(by_item[i]);
+  }
+  std::vector<const std::vector<double>*> all;
+  for (const TrialResult& t : r.trials) all.push_back(&t.metrics.errors);
+  size_t n_err = 0;
+  for (const auto* e : all) n_err += e->size();
+  r.hea_threshold = n_err > 0 ? hea_threshold(all) : 0.0;
+  for (const TrialResult& t : r.trials) r.hea.push_back(count_above(t.metrics.errors, r.hea_threshold));
+  r.wall_s = seconds_since(t0);
+  return r;
+}
+
+namespace {
+
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o + "\"";
+}
+
+void open_or_throw(std::ofstream& f, const std::string& path) {
+  f.open(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f.precision(10);
+}
+
+}  // namespace
+
+void write_study(const Scenario& sc, const StudyOptions& opt, const StudyResult& r,
+                 const std::string& dir) {
+  constexpr int kBins = 20;
+  std::ofstream f;
+  open_or_throw(f, dir + "/trials.csv");
+  f << "participant,task,controller,success,failures,time_s,path,joint,local_error,actions,hea,"
+       "idle,detours,mode_switches,search_units,cycles,scaled_cycles,target_switches,wall_s\n";
+  for (size_t i = 0; i < r.trials.size(); ++i) {
+    const TrialResult& t = r.trials[i];
+    f << t.participant << ',' << sc.tasks[static_cast<size_t>(t.task)].name << ','
+      << sc.controllers[static_cast<size_t>(t.controller)].label << ',' << (t.success ? 1 : 0)
+      << ',' << t.failures << ',' << t.time_s << ',' << t.metrics.path << ',' << t.metrics.joint
+      << ',' << t.metrics.local_error << ',' << t.metrics.errors.size() << ',' << r.hea[i] << ','
+      << t.metrics.idle << ',' << t.detours << ',' << t.mode_switches << ',' << t.search_units
+      << ',' << t.cycles << ',' << t.scaled_cycles << ',' << t.target_switches << ',' << t.wall_s
+      << '\n';
+  }
+  f.close();
+  open_or_throw(f, dir + "/bins.csv");
+  f << "participant,task,controller,success,bin,mean_sq_error\n";
+  for (const TrialResult& t : r.trials) {
+    const std::vector<double> b = binned_squared_error(t.metrics.errors, kBins);
+    for (int k = 0; k < kBins; ++k)
+      f << t.participant << ',' << sc.tasks[static_cast<size_t>(t.task)].name << ','
+        << sc.controllers[static_cast<size_t>(t.controller)].label << ',' << (t.success ? 1 : 0)
+        << ',' << k << ',' << b[static_cast<size_t>(k)] << '\n';
+  }
+  f.close();
+  open_or_throw(f, dir + "/operators.csv");
+  f << "participant,crossover,noise,noise_tau,delay,dwell,dead_zone,overshoot,tol_pos,"
+       "tol_ang,patience,detour,rotate_first\n";
+  for (size_t i = 0; i < r.operators.size(); ++i) {
+    const OperatorParams& o = r.operators[i];
+    f << i << ',' << o.crossover << ',' << o.noise << ',' << o.noise_tau << ','
+      << o.delay << ',' << o.dwell << ',' << o.dead_zone << ',' << o.overshoot << ',' << o.tol_pos
+      << ',' << o.tol_ang << ',' << o.patience << ',' << o.detour << ',' << (o.rotate_first ? 1 : 0)
+      << '\n';
+  }
+  f.close();
+  open_or_throw(f, dir + "/reachability.csv");
+  f << "pose,ik_error,starts,q0,q1,q2,q3,q4,q5,q6\n";
+  for (const Reachability& x : r.reach) {
+    f << x.name << ',' << x.error << ',' << x.starts;
+    for (int j = 0; j < 7; ++j) f << ',' << x.q(j);
+    f << '\n';
+  }
+  f.close();
+  open_or_throw(f, dir + "/run.json");
+  f << "{\n  \"scenario\": " << json_str(sc.file) << ",\n  \"name\": " << json_str(sc.name)
+    << ",\n  \"description\": " << json_str(sc.description) << ",\n  \"seed\": " << opt.seed
+    << ",\n  \"participants\": " << r.operators.size() << ",\n  \"control_hz\": " << sc.control_hz
+    << ",\n  \"record_hz\": " << sc.record_hz << ",\n  \"plant_hz\": " << sc.plant_hz
+    << ",\n  \"accel_limit\": " << sc.accel_limit << ",\n  \"budget_steps\": " << sc.budget_steps
+    << ",\n  \"hea_threshold\": " << r.hea_threshold << ",\n  \"wall_s\": " << r.wall_s
+    << ",\n  \"jobs\": " << opt.jobs << ",\n  \"tasks\": [";
+  for (size_t i = 0; i < sc.tasks.size(); ++i) f << (i ? ", " : "") << json_str(sc.tasks[i].name);
+  f << "],\n  \"controllers\": [";
+  for (size_t i = 0; i < sc.controllers.size(); ++i) {
+    const ControllerSpec& c = sc.controllers[i];
+    f << (i ? ",\n    " : "\n    ") << "{\"label\": " << json_str(c.label)
+      << ", \"kind\": " << json_str(c.kind) << ", \"params\": {";
+    for (size_t k = 0; k < c.params.size(); ++k)
+      f << (k ? ", " : "") << json_str(c.params[k].first) << ": " << c.params[k].second;
+    f << "}}";
+  }
+  f << "\n  ],\n  \"reachability\": {";
+  for (size_t i = 0; i < r.reach.size(); ++i)
+    f << (i ? ", " : "") << json_str(r.reach[i].name) << ": " << r.reach[i].error;
+  f << "}\n}\n";
+}
+
+}  // namespace pks_study
