@@ -95,7 +95,7 @@ class PrediKCS {
     op_ = op;
     ++cycle_;
     reeval_cursor_ = 0;
-    draw_.active = false;  // the best arm may change with the new state: draw afresh
+    draw_.active = false;  // the best arm may change with this cycle's state: draw afresh
     // Evict from the oldest end. An arm exactly tau old is still in the window.
     while (count_ > 0) {  // bound: kMaxArms
       const int tail = slot_at(0);
