@@ -15,7 +15,8 @@
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build/asan
-FUZZ_BUILD ?= build/fuzz
+# Not build/fuzz: that is the release tree's binary folder for the fuzz/ sources.
+FUZZ_BUILD ?= build/clang-fuzz
 FUZZ_SECONDS ?= 60
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=

@@ -2,7 +2,7 @@
 #
 # A libFuzzer harness (clang, -fsanitize=fuzzer,address,undefined), built only in the fuzz
 # build (PKS_FUZZ=ON, compiler clang; the Makefile's `make fuzz` and `make test` make that build
-# in build/fuzz). It is registered with CTest (label `fuzz`) to run for SECONDS (default 60) over
+# in build/clang-fuzz). It is registered with CTest (label `fuzz`) to run for SECONDS (default 60) over
 # a copy of its committed seed corpus, so the committed corpus is never written to.
 # `make fuzz FUZZ_SECONDS=N` runs every harness for N seconds.
 function(pks_add_fuzzer)
