@@ -59,9 +59,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 1
+#define PKS_VERSION_MINOR 2
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.1.0"
+#define PKS_VERSION_STRING "0.2.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -112,6 +112,10 @@ enum pks_status_code {
                                         that does not exist */
   PKS_ERR_TWIST_FROM_FUTURE = -109,  /* twist_time_s is later than now_s */
   PKS_ERR_NO_CLOCK = -110,           /* budget_ns > 0 but the port has no clock */
+  PKS_ERR_TEXT_FORMAT = -111,        /* pks_reward_parse: not 'pks-reward 1' first, a line that
+                                        is not KEY VALUE, a malformed number or a control char */
+  PKS_ERR_TEXT_KEY = -112,           /* pks_reward_parse: an unknown or repeated key */
+  PKS_ERR_TEXT_MISSING = -113,       /* pks_reward_parse: a required key is missing */
   PKS_ERR_NOT_INITIALISED = -201,    /* the pointer is not a controller made by pks_init (or the
                                         controller was moved, or its pks_init failed) */
   PKS_ERR_TIME_BACKWARDS = -202,     /* now_s is earlier than the previous step's */
@@ -186,7 +190,6 @@ enum pks_joint_type_code {
 #define PKS_FLAG_OUTSIDE_LIMITS (1u << 5)   /* a bounded joint is outside its range: only back */
 #define PKS_FLAG_ACCEL_LIMITED (1u << 6)    /* the optional output acceleration limit acted */
 #define PKS_FLAG_DEADLINE_OVERRUN (1u << 7) /* the call ended after its budget_ns deadline */
-#define PKS_FLAG_RESTARTED (1u << 8)        /* the search memory was restarted (see pks_step) */
 
 /* ---------------------------------------------------------------------------------------------
  * Compiled-in robots and profiles. */
@@ -410,9 +413,9 @@ typedef struct pks_budget_t {
  * PKS_ERR_REENTRANT, PKS_ERR_SIZE (in->dof), PKS_ERR_NOT_FINITE, PKS_ERR_BAD_ENUM (has_qdot),
  * PKS_ERR_OUT_OF_RANGE (budget, twist above its maximum, |time| > PKS_TIME_MAX_S),
  * PKS_ERR_NO_CLOCK, PKS_ERR_JOINT_OUT_OF_RANGE, PKS_ERR_TIME_BACKWARDS,
- * PKS_ERR_TWIST_FROM_FUTURE. A rejected cycle commands zero; if the arm was moving, the next
- * successful cycle that is stale or acceleration-limited restarts the search memory first
- * (PKS_FLAG_RESTARTED), so that its ramp starts from the zero actually commanded.
+ * PKS_ERR_TWIST_FROM_FUTURE. A rejected cycle commands zero, and the controller remembers that
+ * zero as its last output: the next cycle's stale ramp and acceleration limit start from it
+ * (the search memory is kept).
  * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards;
  * PrediKCT: one tree of at most (Q U)^depth nodes) plus O(A) window alignment plus at most
  * budget->max_units units, each bounded. The deadline is checked before every unit, keeping
@@ -476,7 +479,6 @@ typedef struct pks_diagnostics_t {
   uint64_t outside_limits;    /* ... with PKS_FLAG_OUTSIDE_LIMITS */
   uint64_t accel_limited;     /* ... with PKS_FLAG_ACCEL_LIMITED */
   uint64_t deadline_overruns; /* steps and searches that ended after their deadline */
-  uint64_t restarts;          /* steps with PKS_FLAG_RESTARTED */
   uint64_t search_units;      /* units spent by pks_step and pks_search */
   uint64_t guard_faults;      /* outputs the library's final check had to zero (non-finite or
                                  above a velocity limit after the core's guards): 0 unless
@@ -530,6 +532,18 @@ pks_status_t pks_jacobian(pks_controller_t* ctl, const double q_rad[], double J[
 /* Yoshikawa manipulability sqrt(det(J J^T)) at q (0 at a singularity).
  * Errors: as pks_fk. Work: one Jacobian and one 6x6 Cholesky. ISR: yes. */
 pks_status_t pks_manipulability(pks_controller_t* ctl, const double q_rad[], double* m);
+
+/* ---------------------------------------------------------------------------------------------
+ * Reward weights from text (the weights file pks-tune writes, docs/tuning.md), e.g. read from
+ * flash or received over a link: len bytes of text (no NUL needed), at most PKS_REWARD_TEXT_MAX.
+ * Lines "KEY VALUE"; '#' starts a comment; the first statement is "pks-reward 1"; the keys
+ * distance, manipulability, joint_limit (|value| <= 1e6) and limit_zone ([0, 10] rad) are
+ * required, acceleration (|value| <= 1e6) is optional (default 0); each at most once.
+ * *out is written only on success. Errors: PKS_ERR_NULL, PKS_ERR_SIZE (len too large),
+ * PKS_ERR_TEXT_FORMAT, PKS_ERR_TEXT_KEY, PKS_ERR_TEXT_MISSING, PKS_ERR_NOT_FINITE (nan, inf),
+ * PKS_ERR_OUT_OF_RANGE; the first error in text order. No allocation, no I/O. O(len). ISR: yes. */
+#define PKS_REWARD_TEXT_MAX 65536
+pks_status_t pks_reward_parse(const char* text, size_t len, pks_reward_t* out);
 
 #ifdef __cplusplus
 } /* extern "C" */

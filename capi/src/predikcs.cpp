@@ -77,8 +77,6 @@ struct Common {
   double last_out[N];      // what the caller was last told to command
   double last_now_s;
   bool stepped;      // a successful step since init or reset (time known, search allowed)
-  bool core_moving;  // the core's own last output was non-zero
-  bool diverged;     // an error commanded zero while the core's last output was not
 };
 
 template <class P>
@@ -414,8 +412,6 @@ void build(void* mem, const pks_config_t& cfg, const pks::RobotModel* robot) {
   for (int j = 0; j < N; ++j) c.last_out[j] = 0.0;  // bound: N joints
   c.last_now_s = 0.0;
   c.stepped = false;
-  c.core_moving = false;
-  c.diverged = false;
   // Validated above, so neither can fail; narrowing happens before the first step.
   (void)x->ctl.init(to_params(cfg), robot);
   for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -558,6 +554,13 @@ void zero_output(pks_output_t* out, std::int32_t dof, pks_status_t st) {
   out->search_units = 0;
 }
 
+// The caller commands zero (a refused cycle): the core's ramps start from there. O(N).
+template <class P>
+void commanded_zero(Instance<P>& x) {
+  for (int j = 0; j < N; ++j) x.c.last_out[j] = 0.0;  // bound: N joints
+  x.ctl.set_last_output(pks::VecN<N>::Zero());
+}
+
 template <class P>
 pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t* budget,
                        pks_output_t* out) {
@@ -574,14 +577,10 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
   else
     st = check_input(x, *in, b);
   if (st != PKS_OK) {
-    // A refused cycle commands rest. The core still remembers its last (non-zero) output; if
-    // the next cycle ramps from it (stale, or acceleration-limited) it must start from zero.
-    // (A re-entrant call comes from the clock callback, not from the loop: the outer call's
-    // output is what gets commanded.)
-    if (st != PKS_ERR_REENTRANT) {
-      for (int j = 0; j < N; ++j) c.last_out[j] = 0.0;  // bound: N joints
-      if (c.core_moving) c.diverged = true;
-    }
+    // A refused cycle commands rest, and the core is told so: the next cycle's stale ramp and
+    // acceleration box start from the zero that was sent. (A re-entrant call comes from the
+    // clock callback, not from the loop: the outer call's output is what gets commanded.)
+    if (st != PKS_ERR_REENTRANT) commanded_zero(x);
     out->status = st;
     return fail(c, st);
   }
@@ -592,15 +591,6 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
   Timer timer;
   start_timer(c, b, &timer, &cb);
   std::uint32_t flags = 0;
-  const bool stale = !(in->now_s - in->twist_time_s <= c.cfg.stale_timeout_s);
-  if (c.diverged && (stale || c.cfg.limit_output_accel != 0)) {
-    // Until the core can be told what was really commanded, forgetting its memory is the one
-    // way to make its ramp start from the zero the caller sent.
-    x.ctl.reset();
-    flags |= PKS_FLAG_RESTARTED;
-    ++c.diag.restarts;
-  }
-  c.diverged = false;
 
   pks::StepInput<N> si;
   for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -622,17 +612,14 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
   x.ctl.step(si, cb, &so);
 
   // The final check of the contract; the core's guards make it a no-op (diag.guard_faults).
-  bool bad = false, core_moving = false;
-  for (int j = 0; j < N; ++j) {  // bound: N joints
+  bool bad = false;
+  for (int j = 0; j < N; ++j)  // bound: N joints
     if (!finite(so.qdot(j)) || !(std::fabs(so.qdot(j)) <= ch.velocity()[j])) bad = true;
-    if (so.qdot(j) != 0.0) core_moving = true;
-  }
-  c.core_moving = core_moving;
   if (bad) {
     so.qdot.setZero();
     so.flags |= pks::kFlagSaturated;
     ++c.diag.guard_faults;
-    c.diverged = core_moving;  // the core's own last output is not what was sent
+    x.ctl.set_last_output(so.qdot);  // what is sent, not what the core computed
   }
 
   flags |= so.flags;
@@ -713,8 +700,6 @@ pks_status_t reset_impl(Instance<P>& x) {
   x.ctl.reset();
   for (int j = 0; j < N; ++j) c.last_out[j] = 0.0;  // bound: N joints
   c.stepped = false;
-  c.core_moving = false;
-  c.diverged = false;
   return PKS_OK;
 }
 
@@ -759,6 +744,12 @@ const char* pks_status_str(pks_status_t status) {
       return "PKS_ERR_TWIST_FROM_FUTURE: twist_time_s is later than now_s";
     case PKS_ERR_NO_CLOCK:
       return "PKS_ERR_NO_CLOCK: budget_ns > 0 but the port has no clock";
+    case PKS_ERR_TEXT_FORMAT:
+      return "PKS_ERR_TEXT_FORMAT: the text is not a reward file (header, line or number)";
+    case PKS_ERR_TEXT_KEY:
+      return "PKS_ERR_TEXT_KEY: an unknown or repeated key in the text";
+    case PKS_ERR_TEXT_MISSING:
+      return "PKS_ERR_TEXT_MISSING: a required key is missing from the text";
     case PKS_ERR_NOT_INITIALISED:
       return "PKS_ERR_NOT_INITIALISED: not a controller made by pks_init (or moved, or its init "
              "failed)";

@@ -85,6 +85,9 @@ static void test_status_strings(void** s) {
                                        PKS_ERR_BAD_ENUM,
                                        PKS_ERR_TWIST_FROM_FUTURE,
                                        PKS_ERR_NO_CLOCK,
+                                       PKS_ERR_TEXT_FORMAT,
+                                       PKS_ERR_TEXT_KEY,
+                                       PKS_ERR_TEXT_MISSING,
                                        PKS_ERR_NOT_INITIALISED,
                                        PKS_ERR_TIME_BACKWARDS,
                                        PKS_ERR_OUT_OF_ORDER,
@@ -859,13 +862,14 @@ static void test_output_accel_limit(void** s) {
   assert_int_equal(diag(c).accel_limited, limited);
 }
 
-static void test_restart_after_error(void** s) {
+static void test_zero_after_error(void** s) {
   pks_config_t cfg;
   pks_controller_t* c = make(PKS_PRESET_PREDIKCS_LONG, &cfg);
   pks_checker_t k;
   pks_input_t in;
   pks_output_t out;
-  int i, j;
+  int i, j, moving = 0;
+  int32_t alive;
   double now = 0.0;
   (void)s;
   assert_int_equal(pks_checker_begin(&k, c, &cfg), 0);
@@ -874,27 +878,52 @@ static void test_restart_after_error(void** s) {
     out = step_ok(c, &in, 50);
     assert_null(pks_checker_step(&k, &in, PKS_OK, &out));
   }
+  for (j = 0; j < PKS_MAX_DOF; ++j) moving |= out.qdot_rad_s[j] != 0.0;
+  assert_true(moving); /* else the test below could not fail */
+  alive = diag(c).arms_alive;
+  assert_true(alive > 0);
   /* A NaN measurement: the cycle commands zero. */
   in.q_rad[0] = NAN;
   in.now_s = (now += 0.1);
   assert_int_equal(pks_step(c, &in, NULL, &out), PKS_ERR_NOT_FINITE);
   assert_null(pks_checker_step(&k, &in, PKS_ERR_NOT_FINITE, &out));
-  /* Then the twist goes stale: the ramp starts from the zero that was commanded. */
+  /* Then the twist goes stale: the ramp starts from the zero that was commanded (from the
+   * last non-zero output it would command motion), and the search memory is kept. */
   in = pks_input_at(kPksHomeQ, 0.3, now - 1.0);
   in.now_s = (now += 0.1);
-  out = step_ok(c, &in, 50);
+  out = step_ok(c, &in, 0);
   assert_null(pks_checker_step(&k, &in, PKS_OK, &out));
   assert_true(out.flags & PKS_FLAG_STALE);
-  assert_true(out.flags & PKS_FLAG_RESTARTED);
   for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(out.qdot_rad_s[j] == 0.0);
-  assert_int_equal(diag(c).restarts, 1);
-  /* An error while at rest restarts nothing. */
+  assert_int_equal(diag(c).arms_alive, alive);
+}
+
+static void test_accel_limit_after_error(void** s) {
+  pks_config_t cfg;
+  pks_controller_t* c;
+  pks_input_t in;
+  pks_output_t out;
+  int i, j;
+  double now = 0.0, dv, vmax = 0.0;
+  (void)s;
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_MIN_NORM, "fetch_gripper"), PKS_OK);
+  cfg.limit_output_accel = 1;
+  cfg.accel_limit_rad_s2 = 1.0;
+  assert_int_equal(pks_init(g_a.mem, g_a.size, &cfg, &c), PKS_OK);
+  dv = cfg.accel_limit_rad_s2 * cfg.period_s;
+  for (i = 0; i < 20; ++i) {
+    in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
+    out = step_ok(c, &in, 0);
+  }
+  for (j = 0; j < PKS_MAX_DOF; ++j) vmax = fmax(vmax, fabs(out.qdot_rad_s[j]));
+  assert_true(vmax > 2.0 * dv); /* ramping from this output would leave the box below */
   in.q_rad[0] = NAN;
-  assert_int_equal(pks_step(c, &in, NULL, &out), PKS_ERR_NOT_FINITE);
-  in = pks_input_at(kPksHomeQ, 0.3, now - 1.0);
   in.now_s = (now += 0.1);
-  out = step_ok(c, &in, 50);
-  assert_false(out.flags & PKS_FLAG_RESTARTED);
+  assert_int_equal(pks_step(c, &in, NULL, &out), PKS_ERR_NOT_FINITE);
+  /* The zero that was sent is where the acceleration box starts. */
+  in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
+  out = step_ok(c, &in, 0);
+  for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));
 }
 
 static void test_goals_and_belief(void** s) {
@@ -1136,7 +1165,8 @@ int main(void) {
       cmocka_unit_test(test_limits),
       cmocka_unit_test(test_near_singular),
       cmocka_unit_test(test_output_accel_limit),
-      cmocka_unit_test(test_restart_after_error),
+      cmocka_unit_test(test_zero_after_error),
+      cmocka_unit_test(test_accel_limit_after_error),
       cmocka_unit_test(test_goals_and_belief),
       cmocka_unit_test(test_diagnostics_and_search_stats),
       cmocka_unit_test(test_independent_and_deterministic),
