@@ -43,12 +43,11 @@ target_compile_options(pks_qemu_icount PRIVATE ${PKS_WARNINGS})
 
 # Builds the firmware (build/embedded, the cross toolchain from tools/deps.sh embedded), checks
 # its symbols, runs it in qemu and compares with both twins; fails on any difference from the
-# scalar twin and on a missed memory or stack goal (mcu profile, PrediKCS). The fast path's goal
-# is 10,000 instructions; it measures 10,520 at worst (docs/embedded.md), so the test holds it
-# at 11,000 against regressions until the core meets the goal. About a minute, most of it
-# compiling the library for the target.
+# scalar twin and on a missed memory, stack or fast-path goal (mcu profile, PrediKCS; the fast
+# path at most 10,000 instructions). About a minute, most of it compiling the library for the
+# target.
 add_test(NAME embedded_firmware
          COMMAND ${PKS_PYTHON} ${PKS_EMB}/run.py --build ${CMAKE_BINARY_DIR}/embedded
                  --host-bin ${CMAKE_BINARY_DIR}/bin --plugin $<TARGET_FILE:pks_qemu_icount>
-                 --jobs 2 --check-goals --max-fast-insns 11000)
+                 --jobs 2 --check-goals)
 set_tests_properties(embedded_firmware PROPERTIES TIMEOUT 900 LABELS "embedded;no-asan")

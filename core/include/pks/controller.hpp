@@ -53,10 +53,11 @@ struct StepInput {
   bool gripper_event;   // a gripper command happened since the last step (resets the belief)
 };
 
+// step() writes every field (no zero-initialisation here: it would cost the fast path stores).
 template <int N>
 struct StepOutput {
-  VecN<N> qdot = VecN<N>::Zero();
-  VecN<N> target = VecN<N>::Zero();  // nullspace target q* in use (PrediKCS), else q
+  VecN<N> qdot;
+  VecN<N> target;                    // nullspace target q* in use (PrediKCS), else q
   std::uint32_t flags = 0;
   double manipulability = 0.0;
   std::int64_t search_units = 0;     // units spent by this call
@@ -151,12 +152,19 @@ class Controller {
     const bool stale = !(in.now_s - in.twist_time_s <= p_.stale_timeout_s);
     const bool zero = !(in.twist.squaredNorm() > 0.0);
 
-    ChainEval<N> ev;
+    // The cycle's kinematics live in the state, not on the stack (a 6x7 Jacobian and its
+    // factorization are most of a kilobyte: docs/embedded.md's stack bound).
+    ChainEval<N>& ev = ev_;
     chain_.evaluate(in.q, p_.damping_max, p_.damping_manip_threshold, &ev);
     out->manipulability = ev.m;
     if (!stale && !zero) op_.observe(ev.pose, in.twist);
 
-    Vec qdot = Vec::Zero();
+    // Each joint's safety box, once per cycle: the nullspace scaling and the guard share it.
+    Boxes box;
+    for (int j = 0; j < N; ++j)  // bound: N joints
+      safety_box(in.q, j, &box.lo[j], &box.hi[j], &box.outside[j]);
+
+    Vec qdot;
     out->target = in.q;
     if (stale) {
       out->flags |= kFlagStale;
@@ -166,14 +174,15 @@ class Controller {
         qdot(j) = plant_detail::clampd(0.0, last_qdot_(j) - dv, last_qdot_(j) + dv);
     } else if (zero) {
       out->flags |= kFlagZeroTwist;  // no nullspace drift when the operator stops
+      qdot.setZero();
     } else {
       Vec task, null;
       fast_path(in, ev, out, &task, &null);
-      const double s = p_.nullspace_within_limits ? nullspace_scale(in.q, task, null, out) : 1.0;
+      const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
       qdot = task + s * null;
     }
     if (ev.lambda2 > 0.0) out->flags |= kFlagNearSingular;
-    guard(in.q, &qdot, out);
+    guard(box, &qdot, out);
     last_qdot_ = qdot;
     out->qdot = qdot;
 
@@ -252,6 +261,12 @@ class Controller {
     task->setZero();
   }
 
+  // The safety boxes of one cycle (see safety_box).
+  struct Boxes {
+    double lo[N], hi[N];
+    bool outside[N];
+  };
+
   // Joint j's safety box: the velocity limit, and the position limit reached in one period
   // (outside the range, only motion back). Always contains 0.
   void safety_box(const Vec& q, int j, double* lo, double* hi, bool* outside) const {
@@ -277,14 +292,13 @@ class Controller {
   // part is inside them. Shortening the nullspace term keeps its direction, so the end-effector
   // twist is untouched, where clamping joints one by one would bend it; and a switch of the
   // nullspace target ramps in within the acceleration limit instead of jolting the arm.
-  double nullspace_scale(const Vec& q, const Vec& task, const Vec& null, StepOutput<N>* out) const {
+  double nullspace_scale(const Boxes& box, const Vec& task, const Vec& null,
+                         StepOutput<N>* out) const {
     double s = 1.0;
     if (null.isZero(0.0)) return s;
     const double dv = p_.accel_limit * p_.period_s;
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      double lo, hi;
-      bool outside;
-      safety_box(q, j, &lo, &hi, &outside);
+      double lo = box.lo[j], hi = box.hi[j];
       const double alo = last_qdot_(j) - dv, ahi = last_qdot_(j) + dv;
       if (task(j) >= alo && task(j) <= ahi) {
         lo = lo > alo ? lo : alo;
@@ -306,7 +320,7 @@ class Controller {
 
   // The output guarantees. Boxes are intersected so that the safety ones win: the optional
   // acceleration box first, then velocity and position boxes (which always contain 0).
-  void guard(const Vec& q, Vec* qdot, StepOutput<N>* out) const {
+  void guard(const Boxes& box, Vec* qdot, StepOutput<N>* out) const {
     Vec& v = *qdot;
     for (int j = 0; j < N; ++j)  // bound: N joints
       if (!std::isfinite(v(j))) {
@@ -334,11 +348,8 @@ class Controller {
       }
     }
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      double lo, hi;
-      bool outside;
-      safety_box(q, j, &lo, &hi, &outside);
-      if (outside) out->flags |= kFlagOutsideLimits;
-      const double c = plant_detail::clampd(v(j), lo, hi);
+      if (box.outside[j]) out->flags |= kFlagOutsideLimits;
+      const double c = plant_detail::clampd(v(j), box.lo[j], box.hi[j]);
       if (c != v(j)) out->flags |= kFlagSaturated;
       v(j) = c;
     }
@@ -351,6 +362,7 @@ class Controller {
   PrediKCS<Profile> kcs_;
   PrediKCT<Profile> kct_;
   Vec last_qdot_ = Vec::Zero();
+  ChainEval<N> ev_;  // step()'s scratch: the cycle's pose, Jacobian and factorization
 };
 
 }  // namespace pks
