@@ -45,7 +45,11 @@ class PseudoInverse {
     damping2_ = damping2;
     const double* j = J.data();
     double A[6][6];
+    // Fixed trip counts, unrolled completely (g++ leaves the triangular loops rolled, which
+    // cost ~20% of factor() in loop control and address arithmetic).
+#pragma GCC unroll 6
     for (int r = 0; r < 6; ++r) {    // bound: 6 rows
+#pragma GCC unroll 6
       for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
         double acc = 0.0;
         for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
@@ -56,8 +60,10 @@ class PseudoInverse {
     // LDL^T (L unit lower triangular): one division per column and no square root on the
     // critical path, which is the sequential part of a 6x6 factorization.
     ok_ = false;
+#pragma GCC unroll 6
     for (int c = 0; c < 6; ++c) {  // bound: 6 columns
       double d = A[c][c];
+#pragma GCC unroll 6
       for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
       if (!(d > 0.0)) {
         // Leave no indeterminate value behind (the object may still be copied).
@@ -69,8 +75,10 @@ class PseudoInverse {
       }
       d_[c] = d;
       inv_d_[c] = 1.0 / d;
+#pragma GCC unroll 6
       for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
         double acc = A[r][c];
+#pragma GCC unroll 6
         for (int k = 0; k < c; ++k) acc -= L_[r][k] * L_[c][k] * d_[k];  // bound: c
         L_[r][c] = acc * inv_d_[c];
       }
@@ -85,14 +93,18 @@ class PseudoInverse {
   // (J J^T + lambda^2 I)^-1 b by forward and back substitution. Cost 6^2 flops.
   Vec6 solve6(const Vec6& b) const {
     double y[6];
+#pragma GCC unroll 6
     for (int r = 0; r < 6; ++r) {  // bound: 6
       double acc = b(r);
+#pragma GCC unroll 6
       for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
       y[r] = acc;
     }
     Vec6 x;
+#pragma GCC unroll 6
     for (int r = 5; r >= 0; --r) {  // bound: 6
       double acc = y[r] * inv_d_[r];
+#pragma GCC unroll 6
       for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x(k);  // bound: 5 - r
       x(r) = acc;
     }
@@ -189,35 +201,51 @@ Jacobian<N> jacobian_derivative(const Jacobian<N>& J, const JointType* types, in
 //   prismatic j:                                                 v_j . sum_{i<j} (Wv_i x w_i)
 // (v, w: linear and angular parts of J's columns), i.e. suffix and prefix sums: O(N) after the
 // N solves for W, instead of N dense dJ matrices. Returns zero where m = 0.
+// The part after the solves is manipulability_gradient_combine(), shared with PrediKCT, which
+// solves for W with its own factorization of each tree state (the same operations, so the same
+// bits).
 // Cost: one factor(), N solve6(), ~30 N flops.
+//
+// combine: g from W_i = (J J^T)^-1 J_i (column i of J; W is overwritten) and m > 0.
 template <int N>
-VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
-                                double* m_out = nullptr) {
+[[gnu::noinline]] void manipulability_gradient_combine(const Jacobian<N>& J, Vec6 (&W)[N],
+                                                       double m, const JointType* types,
+                                                       VecN<N>* g) {
+  // Column i's slot becomes c_i (head; then the suffix sum) and e_i (tail).
+  for (int i = 0; i < N; ++i) {  // bound: N columns
+    const Vec3 vi = J.template block<3, 1>(0, i), wi = J.template block<3, 1>(3, i);
+    const Vec3 wv = W[i].template head<3>(), ww = W[i].template tail<3>();
+    W[i].template head<3>() = vi.cross(wv) + wi.cross(ww);
+    W[i].template tail<3>() = wv.cross(wi);
+  }
+  Vec3 suffix = Vec3::Zero();
+  for (int i = N - 1; i >= 0; --i) {  // bound: N
+    suffix = suffix + W[i].template head<3>();
+    W[i].template head<3>() = suffix;
+  }
+  Vec3 prefix = Vec3::Zero();
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    const Vec3 vj = J.template block<3, 1>(0, j), zj = J.template block<3, 1>(3, j);
+    double t = vj.dot(prefix);
+    if (types[j] != JointType::kPrismatic) t += zj.dot(W[j].template head<3>());
+    (*g)(j) = m * t;
+    prefix += W[j].template tail<3>();
+  }
+}
+
+// Not inlined: its factorization stays out of the caller's frame (stack budget).
+template <int N>
+[[gnu::noinline]] VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
+                                                  double* m_out = nullptr) {
   PseudoInverse<N> P;
   VecN<N> g = VecN<N>::Zero();
   const bool ok = P.factor(J, 0.0);
   const double m = ok ? P.manipulability() : 0.0;
   if (m_out) *m_out = m;
   if (!ok || !(m > 0.0)) return g;
-  Vec3 c[N], e[N];
-  for (int i = 0; i < N; ++i) {  // bound: N columns
-    const Vec6 Wi = P.solve6(J.col(i));
-    const Vec3 vi = J.template block<3, 1>(0, i), wi = J.template block<3, 1>(3, i);
-    const Vec3 wv = Wi.template head<3>(), ww = Wi.template tail<3>();
-    c[i] = vi.cross(wv) + wi.cross(ww);
-    e[i] = wv.cross(wi);
-  }
-  Vec3 prefix = Vec3::Zero();
-  Vec3 suffix[N + 1];
-  suffix[N] = Vec3::Zero();
-  for (int i = N - 1; i >= 0; --i) suffix[i] = suffix[i + 1] + c[i];  // bound: N
-  for (int j = 0; j < N; ++j) {  // bound: N joints
-    const Vec3 vj = J.template block<3, 1>(0, j), zj = J.template block<3, 1>(3, j);
-    double t = vj.dot(prefix);
-    if (types[j] != JointType::kPrismatic) t += zj.dot(suffix[j]);
-    g(j) = m * t;
-    prefix += e[j];
-  }
+  Vec6 W[N];
+  for (int i = 0; i < N; ++i) W[i] = P.solve6(J.col(i));  // bound: N columns
+  manipulability_gradient_combine<N>(J, W, m, types, &g);
   return g;
 }
 
