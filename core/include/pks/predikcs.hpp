@@ -60,6 +60,7 @@ class PrediKCS {
     sz_ = sizes_for(p);
     plant_ = chain->plant_limits(p.accel_limit, p.plant_substep_s);
     for (int j = 0; j < N; ++j) {  // bound: N joints
+      wrapped_[j] = !chain->bounded(j);
       const double range = chain->bounded(j) ? chain->upper()[j] - chain->lower()[j] : kTwoPi;
       sigma_[j] = std::sqrt(p.voo_sigma_frac * range);  // the original's variance convention
     }
@@ -75,7 +76,7 @@ class PrediKCS {
   void reset() {
     head_ = 0;
     count_ = 0;
-    for (int i = 0; i < Profile::kMaxArms; ++i) arms_[i].alive = false;  // bound: kMaxArms
+    for (int i = 0; i < Profile::kMaxArms; ++i) set_alive(i, false);  // bound: kMaxArms
     work_.active = false;
     draw_.active = false;
     has_best_ = false;
@@ -210,7 +211,7 @@ class PrediKCS {
         best_slot_ = -1;
       }
     }
-    a.alive = false;
+    set_alive(tail, false);
     --count_;
   }
 
@@ -287,7 +288,7 @@ class PrediKCS {
     }
     a.eval_cycle = cycle_;
     if (n == 0) {
-      a.alive = false;
+      set_alive(slot, false);
       ++stats_.arms_dropped;
       if (slot == best_slot_) best_slot_ = -1;  // its target stays in use until another is scored
       return;
@@ -309,17 +310,51 @@ class PrediKCS {
     has_best_ = true;
   }
 
-  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared.
-  double dist2(const Vec& a, const Vec& b) const { return chain_->difference(a, b).squaredNorm(); }
+  // Alive flag of a slot, mirrored in live_ for the Voronoi scan.
+  void set_alive(int slot, bool v) {
+    arms_[slot].alive = v;
+    live_[slot] = v;
+  }
+
+  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared,
+  // summed joint by joint. Continuous joints take wrap_angle()'s reduction without its range
+  // test (a branch the scan of the window would mispredict about half the time): inside
+  // [-pi, pi] the reduction returns d itself or, at +-pi, -+pi, so the square is wrap_angle's.
+  // Cost: N differences.
+  double dist2(const double* a, const double* b) const { return dist2_from(a, b, 0, N, 0.0); }
+  // The sum continued over joints j0 .. j1-1 from s.
+  double dist2_from(const double* a, const double* b, int j0, int j1, double s) const {
+    constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as wrap_angle()
+    for (int j = j0; j < j1; ++j) {  // bound: N joints
+      double d = a[j] - b[j];
+      if (wrapped_[j]) {
+        const double k = (d * (1.0 / kTwoPi) + kMagic) - kMagic;
+        d -= k * kTwoPi;
+        d = d > kPi ? d - kTwoPi : (d < -kPi ? d + kTwoPi : d);
+      }
+      s += d * d;
+    }
+    return s;
+  }
+  // dist2(a, b) < bound, stopping after half the joints when the partial sum already reaches
+  // the bound (sums of squares only grow, also in rounding: the same answer as the full sum).
+  bool closer_than(const double* a, const double* b, double bound) const {
+    const double half = dist2_from(a, b, 0, N / 2, 0.0);
+    if (!(half < bound)) return false;
+    return dist2_from(a, b, N / 2, N, half) < bound;
+  }
 
   // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive
-  // arm. Cost: O(alive arms * N), exits at the first closer arm.
+  // arm. Scans the compact copy of the targets (cell_, live_: ~N doubles per arm, instead of
+  // touching each arm's rollouts' cache lines). Cost: O(alive arms * N), exits at the first
+  // closer arm.
   bool in_best_cell(const Vec& x) const {
-    const double db = dist2(x, best_target_);
+    const double db = dist2(x.data(), best_target_.data());
+    int s = head_ - count_;
+    if (s < 0) s += Profile::kMaxArms;
     for (int i = 0; i < count_; ++i) {  // bound: kMaxArms
-      const int s = slot_at(i);
-      if (s == best_slot_ || !arms_[s].alive) continue;
-      if (dist2(x, arms_[s].target) < db) return false;
+      if (s != best_slot_ && live_[s] && closer_than(x.data(), cell_[s], db)) return false;
+      if (++s == Profile::kMaxArms) s = 0;
     }
     return true;
   }
@@ -380,7 +415,7 @@ class PrediKCS {
       start_arm(x);
       return;
     }
-    const double d = dist2(x, best_target_);
+    const double d = dist2(x.data(), best_target_.data());
     if (d < draw_.closest_d) {
       draw_.closest_d = d;
       draw_.closest = x;
@@ -400,8 +435,9 @@ class PrediKCS {
     head_ = (head_ + 1) % Profile::kMaxArms;
     ++count_;
     Arm& a = arms_[slot];
-    a.alive = false;  // not visible to the window until its rollouts are done
+    set_alive(slot, false);  // not visible to the window until its rollouts are done
     a.target = target;
+    for (int j = 0; j < N; ++j) cell_[slot][j] = target(j);  // bound: N joints
     a.t_gen = now_;
     a.n_rollouts = 0;
     a.eval_cycle = 0;
@@ -445,7 +481,7 @@ class PrediKCS {
     if (work_.rollout < p_.k) return;
     // Arm done: into the window, scored at the current state.
     work_.active = false;
-    a.alive = true;
+    set_alive(work_.slot, true);
     ++stats_.arms_completed;
     score_arm(work_.slot);
   }
@@ -483,6 +519,9 @@ class PrediKCS {
   double discount_[Profile::kMaxSteps] = {};
 
   Arm arms_[Profile::kMaxArms];
+  double cell_[Profile::kMaxArms][N] = {};  // arms_[i].target, compact (in_best_cell)
+  bool live_[Profile::kMaxArms] = {};       // arms_[i].alive
+  bool wrapped_[N] = {};                    // continuous joints (distances wrapped)
   int head_ = 0, count_ = 0;
   Work work_;
   Draw draw_;
