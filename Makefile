@@ -12,6 +12,8 @@
 #   make can-demo  the closed teleoperation loop on CAN, then its frames decoded
 #   make embedded  the core and C ABI built for a Cortex-M7, run under qemu, compared bit for bit
 #                with the host, measured into docs/embedded.md; its check is part of make test
+#   make tune    tunes PrediKCS's reward weights offline (Ceres) and compares them with the
+#                paper's on held-out scenarios: build/tune/report.json (docs/tuning.md)
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build/asan
@@ -23,7 +25,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
 	bench clean regen \
-	can-test can-demo embedded
+	can-test can-demo embedded tune
 
 all: build
 
@@ -104,6 +106,16 @@ study-sensitivity: build
 	for s in $(STUDY_SENSITIVITY); do \
 	  $(BUILD)/bin/pks-study --scenario scenarios/$$s.scenario --out $(BUILD)/study/$$s || exit 1; \
 	done
+
+# Offline reward-weight tuning (docs/tuning.md): training on scenarios/tune-train-*, then the
+# held-out comparison (paper vs tuned weights) on scenarios/tune-heldout-*, into build/tune/
+# (weights.txt, predikcs_reward_tuned.h, training.json, report.json). To adopt the result:
+# cp build/tune/weights.txt tuning/fetch.weights; cp build/tune/predikcs_reward_tuned.h tuning/
+TUNE_SEED ?= 1
+tune: build
+	$(BUILD)/bin/pks-tune $(foreach s,$(sort $(wildcard scenarios/tune-train-*.scenario)),--train $(s)) \
+		$(foreach s,$(sort $(wildcard scenarios/tune-heldout-*.scenario)),--heldout $(s)) \
+		--seed $(TUNE_SEED) --jobs $(JOBS) --out $(BUILD)/tune
 
 bench: build
 	@tools/deps.sh bench

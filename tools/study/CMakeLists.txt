@@ -13,8 +13,11 @@ add_library(pks_study STATIC
   src/ik.cpp
   src/ik_target.cpp
   src/sim.cpp
+  # The weights-file parser of the C ABI (pks_reward_parse), for the `weights FILE` key.
+  ${CMAKE_SOURCE_DIR}/capi/src/reward_text.cpp
 )
-target_include_directories(pks_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pks_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_SOURCE_DIR}/capi/include)
 target_link_libraries(pks_study PUBLIC pks_core pks_robots PRIVATE Ceres::ceres Threads::Threads)
 target_compile_options(pks_study PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})
 

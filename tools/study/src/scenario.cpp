@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "pks_robots/registry.hpp"
+#include "predikcs.h"  // pks_reward_parse, for `weights FILE`
 
 namespace pks_study {
 
@@ -205,7 +206,7 @@ struct Parser {
       task_line = c.line;
       task_file = c.file;
     } else if (k == "controller") {
-      controller_statement(c, t);
+      controller_statement(c, t, dir);
     } else if (k == "no_controller") {
       arity(c, t, 2);
       auto it = std::find_if(sc.controllers.begin(), sc.controllers.end(),
@@ -290,8 +291,8 @@ struct Parser {
     sc.poses.push_back(np);
   }
 
-  void controller_statement(const Ctx& c, const std::vector<std::string>& t) {
-    // controller LABEL KIND [KEY VALUE]...
+  void controller_statement(const Ctx& c, const std::vector<std::string>& t, const std::string& dir) {
+    // controller LABEL KIND [KEY VALUE]...; KEY weights: VALUE is a weights file (docs/tuning.md)
     if (t.size() < 3 || (t.size() - 3) % 2 != 0) c.fail("'controller' takes LABEL KIND [KEY VALUE]...");
     name_ok(c, t[1], "controller");
     ControllerSpec s;
@@ -302,6 +303,10 @@ struct Parser {
       c.fail("unknown controller kind '" + s.kind + "'");
     const auto& keys = controller_param_keys();
     for (size_t i = 3; i + 1 < t.size(); i += 2) {
+      if (t[i] == "weights") {
+        weights_params(c, t[i + 1], dir, &s);
+        continue;
+      }
       if (std::find(keys.begin(), keys.end(), t[i]) == keys.end())
         c.fail("unknown controller parameter '" + t[i] + "'");
       for (const auto& kv : s.params)
@@ -314,6 +319,43 @@ struct Parser {
         return;
       }
     sc.controllers.push_back(s);
+  }
+
+  // `weights FILE` (relative to the scenario file): the four reward parameters of a weights file
+  // written by pks-tune, read with the C ABI's parser (capi/src/reward_text.cpp).
+  static void weights_params(const Ctx& c, const std::string& file, const std::string& dir,
+                             ControllerSpec* s) {
+    std::string path = file;
+    if (!path.empty() && path[0] != '/' && !dir.empty()) path = dir + "/" + path;
+    std::ifstream f(path, std::ios::binary);
+    if (!f) c.fail("cannot open weights file '" + path + "'");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    pks_reward_t r;
+    const pks_status_t st = pks_reward_parse(text.data(), text.size(), &r);
+    if (st != PKS_OK) c.fail("weights file '" + path + "': " + pks_reward_status(st));
+    const std::pair<const char*, double> kv[] = {{"reward_distance", r.distance},
+                                                 {"reward_manipulability", r.manipulability},
+                                                 {"reward_joint_limit", r.joint_limit},
+                                                 {"reward_limit_zone", r.limit_zone_rad}};
+    for (const auto& p : kv) {
+      for (const auto& old : s->params)
+        if (old.first == p.first) c.fail("controller parameter '" + old.first + "' given twice (weights)");
+      s->params.emplace_back(p.first, p.second);
+    }
+  }
+
+  static std::string pks_reward_status(pks_status_t st) {
+    switch (st) {
+      case PKS_ERR_TEXT_FORMAT: return "not a reward file (header 'pks-reward 1', KEY VALUE lines, numbers)";
+      case PKS_ERR_TEXT_KEY: return "an unknown or repeated key";
+      case PKS_ERR_TEXT_MISSING: return "a required key is missing";
+      case PKS_ERR_NOT_FINITE: return "a value is not finite";
+      case PKS_ERR_OUT_OF_RANGE: return "a value is out of range";
+      case PKS_ERR_SIZE: return "too large";
+      default: return "status " + std::to_string(st);
+    }
   }
 
   void task_statement(const Ctx& c, const std::vector<std::string>& t) {
