@@ -99,7 +99,7 @@ study: build
 	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --out $(BUILD)/study/fetch-paper
 	$(BUILD)/bin/pks-replay $(wildcard ../shared/data/fetch-teleop/*.bag) --out $(BUILD)/study/replay
 
-STUDY_SENSITIVITY = fetch-paper-alpha fetch-paper-reward fetch-cube-near fetch-cube-far fetch-paper-100hz
+STUDY_SENSITIVITY = fetch-paper-alpha fetch-paper-reward fetch-paper-hysteresis fetch-cube-near fetch-cube-far fetch-paper-100hz
 study-sensitivity: build
 	for s in $(STUDY_SENSITIVITY); do \
 	  $(BUILD)/bin/pks-study --scenario scenarios/$$s.scenario --out $(BUILD)/study/$$s || exit 1; \

@@ -282,6 +282,9 @@ typedef struct pks_predikcs_config_t {
   int32_t voo_tries;       /* 1 .. 64 */
   double voo_sigma_frac;   /* Gaussian variance as a fraction of the joint range, [0, 10] */
   double align_threshold_rad; /* discard rule of eq. 13, [0, 100] */
+  double best_hysteresis;  /* not in the paper: last cycle's best arm is displaced only by an arm
+                              whose value beats its own by this fraction of |its value|, [0, 10];
+                              0 (every preset) = the paper's argmax */
   pks_reward_t reward;
 } pks_predikcs_config_t;
 

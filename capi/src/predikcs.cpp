@@ -240,6 +240,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.voo_tries = c.predikcs.voo_tries;
   p.voo_sigma_frac = c.predikcs.voo_sigma_frac;
   p.align_threshold = c.predikcs.align_threshold_rad;
+  p.best_hysteresis = c.predikcs.best_hysteresis;
   reward_to(c.predikcs.reward, &p.reward);
   p.op_model = c.op.model == PKS_OP_MODEL_LINE ? pks::OperatorModelKind::kLine
                                                : pks::OperatorModelKind::kGoal;
@@ -280,6 +281,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.voo_tries = p.voo_tries;
   c->predikcs.voo_sigma_frac = p.voo_sigma_frac;
   c->predikcs.align_threshold_rad = p.align_threshold;
+  c->predikcs.best_hysteresis = p.best_hysteresis;
   reward_from(p.reward, &c->predikcs.reward);
   c->op.model = p.op_model == pks::OperatorModelKind::kLine ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
   c->op.noise_frac = p.op_noise_frac;
@@ -346,11 +348,12 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikcs.gamma, 0.0, 1.0},
       {c.predikcs.voo_sigma_frac, 0.0, 10.0},
       {c.predikcs.align_threshold_rad, 0.0, 100.0},
+      {c.predikcs.best_hysteresis, 0.0, 10.0},
       {c.predikct.window_s, 1e-3, 100.0},
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 26 fields
+  for (const Range& x : r)  // bound: 27 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;

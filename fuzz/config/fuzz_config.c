@@ -62,6 +62,7 @@ static const dfield_t kDoubles[] = {
     DF(predikcs.gamma, 0.0, 1.0),
     DF(predikcs.voo_sigma_frac, 0.0, 10.0),
     DF(predikcs.align_threshold_rad, 0.0, 100.0),
+    DF(predikcs.best_hysteresis, 0.0, 10.0),
     RF(predikcs.reward),
     DF(predikct.window_s, 1e-3, 100.0),
     DF(predikct.gamma, 0.0, 1.0),

@@ -240,6 +240,8 @@ static void m_inf_bounded_limit(pks_config_t* c) { c->limits[0].lower = -INFINIT
 static void m_zero_period(pks_config_t* c) { c->period_s = 0.0; }
 static void m_negative_alpha(pks_config_t* c) { c->predikcs.alpha = -1.0; }
 static void m_gamma(pks_config_t* c) { c->predikcs.gamma = 1.5; }
+static void m_hysteresis(pks_config_t* c) { c->predikcs.best_hysteresis = 10.5; }
+static void m_nan_hysteresis(pks_config_t* c) { c->predikcs.best_hysteresis = NAN; }
 static void m_substep(pks_config_t* c) { c->plant_substep_s = 2.0; }
 static void m_tiny_accel(pks_config_t* c) { c->accel_limit_rad_s2 = 1e-300; }
 static void m_margin(pks_config_t* c) { c->q_margin_rad = 11.0; }
@@ -306,6 +308,8 @@ static void test_init_errors(void** s) {
   assert_int_equal(init_with(m_zero_period), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_negative_alpha), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_gamma), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_hysteresis), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_nan_hysteresis), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_substep), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_tiny_accel), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_margin), PKS_ERR_CONFIG_INVALID);

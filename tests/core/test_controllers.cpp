@@ -143,6 +143,56 @@ static void test_determinism(void** s) {
   }
 }
 
+// Hysteresis on the best arm: counts target switches over a fixed closed loop. With a huge
+// margin the target changes only when the incumbent leaves the window; 0.1 switches less than
+// the paper's plain argmax (0), which switches often on noisy estimates.
+static int count_switches(double hysteresis, int cycles, int* unexplained = nullptr) {
+  pks::Params p = pks::preset_params(Preset::kPrediKCSLong);
+  p.seed = 5;
+  p.best_hysteresis = hysteresis;
+  std::unique_ptr<Ctl> c(new Ctl());
+  assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
+  set_test_goals(c.get());
+  Vec6 u;
+  u << 0.05, 0.0, -0.03, 0, 0, 0;
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  int switches = 0;
+  if (unexplained) *unexplained = 0;
+  for (int i = 0; i < cycles; ++i) {
+    StepOutput<N> out;
+    c->step(input(q, u, 0.1 * (i + 1)), steps(2000), &out);
+    Vec next;
+    // The search that followed this cycle's output chose the next cycle's target.
+    if (!(out.flags & kFlagNoTarget) && c->predikcs().best(&next, nullptr) && next != out.target) {
+      ++switches;
+      if (unexplained && c->predikcs().target_alive(out.target)) ++*unexplained;
+    }
+    q += 0.1 * out.qdot;
+  }
+  return switches;
+}
+
+static void test_best_hysteresis(void** s) {
+  (void)s;
+  const int cycles = 60;
+  int plain_unexplained = -1;
+  const int plain = count_switches(0.0, cycles, &plain_unexplained);
+  const int some = count_switches(0.1, cycles);
+  int unexplained = -1;
+  const int huge = count_switches(1e6, cycles, &unexplained);
+  std::printf("target switches in %d cycles: hysteresis 0: %d, 0.1: %d, 1e6: %d (%d while the "
+              "incumbent's target was still in the window)\n", cycles, plain, some, huge, unexplained);
+  // The paper's argmax flips often, between targets that are both still in the window (so the
+  // check below can fail).
+  assert_true(plain > 10);
+  assert_true(plain_unexplained > 0);
+  assert_true(some < plain);
+  // A huge margin: the target changes only when no arm with it is left in the window.
+  assert_true(huge < some);
+  assert_int_equal(unexplained, 0);
+}
+
 // Empty window: no arm yet -> exactly min-norm, flagged.
 static void test_empty_window(void** s) {
   (void)s;
@@ -360,6 +410,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_profile_refusals),
       cmocka_unit_test(test_nullspace_scaling),
       cmocka_unit_test(test_determinism),
+      cmocka_unit_test(test_best_hysteresis),
       cmocka_unit_test(test_property_min_norm),
       cmocka_unit_test(test_property_damped),
       cmocka_unit_test(test_property_gradient),

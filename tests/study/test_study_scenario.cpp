@@ -97,6 +97,12 @@ void test_shipped_scenarios(void** state) {
   assert_true(a.controllers[3].params[0].first == "alpha" && a.controllers[3].params[0].second == 0.5);
   assert_true(a.population.crossover.lo == p.population.crossover.lo &&
               r.population.delay.hi == p.population.delay.hi);
+  const Scenario y = pks_study::load_scenario(kScenarios + "fetch-paper-hysteresis.scenario");
+  assert_int_equal(y.controllers.size(), 7);
+  assert_string_equal(y.controllers[3].label.c_str(), "predikcs-long-h10");
+  assert_true(y.controllers[3].params[0].first == "best_hysteresis" &&
+              y.controllers[3].params[0].second == 0.1);
+  assert_true(y.population.noise.hi == p.population.noise.hi);
 }
 
 void test_errors(void** state) {

@@ -77,9 +77,9 @@ class Controller {
       if (!(x > 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double nonneg[] = {p.damping_max, p.damping_manip_threshold, p.damping, p.h, p.tau,
                              p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
-                             p.voo_sigma_frac, p.align_threshold, p.gradient_gain,
+                             p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
                              p.reward.limit_zone, p.tree_reward.limit_zone};
-    for (double x : nonneg)  // bound: 14
+    for (double x : nonneg)  // bound: 15
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double unit[] = {p.w, p.gamma, p.tree_gamma};
     for (double x : unit)  // bound: 3

@@ -97,6 +97,10 @@ struct Params {
   int voo_tries = 10;    // Gaussian samples tried for the best arm's Voronoi cell
   double voo_sigma_frac = 0.1;  // variance of those samples as a fraction of the joint range
   double align_threshold = 0.5; // rad, Euclidean, continuous joints wrapped (discard rule)
+  // Hysteresis on the best arm (not in the paper; 0 = the paper's plain argmax): last cycle's
+  // best arm keeps its place unless another arm's value beats its own by this fraction of
+  // |its value|. docs/algorithms.md.
+  double best_hysteresis = 0.0;
   RewardWeights reward = {};
 
   // Operator model -----------------------------------------------------------------------------

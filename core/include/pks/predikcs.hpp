@@ -80,6 +80,7 @@ class PrediKCS {
     draw_.active = false;
     has_best_ = false;
     best_slot_ = -1;
+    incumbent_slot_ = -1;
     pending_reeval_ = false;
     reeval_cursor_ = 0;
     cycle_ = 0;
@@ -94,6 +95,7 @@ class PrediKCS {
     v_now_ = v;
     op_ = op;
     ++cycle_;
+    incumbent_slot_ = best_slot_;
     reeval_cursor_ = 0;
     draw_.active = false;  // the best arm may change with this cycle's state: draw afresh
     // Evict from the oldest end. An arm exactly tau old is still in the window.
@@ -133,6 +135,12 @@ class PrediKCS {
     return n;
   }
   const SearchStats& stats() const { return stats_; }
+  // Whether an arm with exactly this target is alive in the window (tests). O(kMaxArms).
+  bool target_alive(const Vec& target) const {
+    for (int i = 0; i < Profile::kMaxArms; ++i)  // bound: kMaxArms
+      if (arms_[i].alive && arms_[i].target == target) return true;
+    return false;
+  }
   const Sizes& sizes() const { return sz_; }
 
   // Estimated value of target q* at the current state with a fresh set of `rollouts` rollouts
@@ -210,6 +218,7 @@ class PrediKCS {
         best_slot_ = -1;
       }
     }
+    if (tail == incumbent_slot_) incumbent_slot_ = -1;
     a.alive = false;
     --count_;
   }
@@ -290,6 +299,7 @@ class PrediKCS {
       a.alive = false;
       ++stats_.arms_dropped;
       if (slot == best_slot_) best_slot_ = -1;  // its target stays in use until another is scored
+      if (slot == incumbent_slot_) incumbent_slot_ = -1;
       return;
     }
     a.value = sum / n;
@@ -297,12 +307,23 @@ class PrediKCS {
   }
 
   // The best arm is the argmax over the arms scored in the current cycle; until one is, the
-  // previous cycle's best target stays in use.
+  // previous cycle's best target stays in use. With best_hysteresis > 0, the previous cycle's
+  // best arm (the incumbent) counts as worth |value| * best_hysteresis more than its value, so
+  // that noise between estimates of similar arms does not flip the target every cycle.
+  double biased_value(int slot) const {
+    const double v = arms_[slot].value;
+    return slot == incumbent_slot_ ? v + p_.best_hysteresis * std::fabs(v) : v;
+  }
   void consider_best(int slot) {
     const Arm& a = arms_[slot];
     const bool current = best_slot_ >= 0 && arms_[best_slot_].alive &&
                          arms_[best_slot_].eval_cycle == cycle_ && best_slot_ != slot;
-    if (current && !(a.value > arms_[best_slot_].value)) return;
+    if (current && !(biased_value(slot) > biased_value(best_slot_))) return;
+    // While the incumbent is not yet re-scored this cycle, no other arm displaces its target.
+    if (!current && slot != incumbent_slot_ && incumbent_slot_ >= 0 &&
+        arms_[incumbent_slot_].alive && arms_[incumbent_slot_].eval_cycle != cycle_ &&
+        p_.best_hysteresis > 0.0)
+      return;
     best_slot_ = slot;
     best_target_ = a.target;
     best_value_ = a.value;
@@ -493,6 +514,7 @@ class PrediKCS {
 
   bool has_best_ = false;
   int best_slot_ = -1;
+  int incumbent_slot_ = -1;  // last cycle's best arm (hysteresis)
   Vec best_target_ = Vec::Zero();
   double best_value_ = 0.0;
   bool pending_reeval_ = false;

@@ -44,6 +44,7 @@ void apply(const ControllerSpec& s, pks::Params* p) {
     else if (k == "voo_tries") p->voo_tries = static_cast<int>(v);
     else if (k == "voo_sigma_frac") p->voo_sigma_frac = v;
     else if (k == "align_threshold") p->align_threshold = v;
+    else if (k == "best_hysteresis") p->best_hysteresis = v;
     else if (k == "reward_distance") p->reward.distance = v;
     else if (k == "reward_manipulability") p->reward.manipulability = v;
     else if (k == "reward_joint_limit") p->reward.joint_limit = v;
