@@ -190,6 +190,9 @@ enum pks_joint_type_code {
 #define PKS_FLAG_OUTSIDE_LIMITS (1u << 5)   /* a bounded joint is outside its range: only back */
 #define PKS_FLAG_ACCEL_LIMITED (1u << 6)    /* the optional output acceleration limit acted */
 #define PKS_FLAG_DEADLINE_OVERRUN (1u << 7) /* the call ended after its budget_ns deadline */
+#define PKS_FLAG_NULLSPACE_SCALED (1u << 8) /* the nullspace term was shortened (never the task
+                                               part) so that the output fits every joint's
+                                               velocity, position and acceleration box */
 
 /* ---------------------------------------------------------------------------------------------
  * Compiled-in robots and profiles. */

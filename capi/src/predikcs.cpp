@@ -24,13 +24,20 @@ static_assert(ProfileDesktop::kDof == N && ProfileMcu::kDof == N,
 static_assert(ProfileDesktop::kMaxGoals <= PKS_MAX_GOALS && ProfileMcu::kMaxGoals <= PKS_MAX_GOALS,
               "PKS_MAX_GOALS covers every profile");
 
+// The core's flags the C layer passes on (PKS_FLAG_DEADLINE_OVERRUN is the C layer's own).
+constexpr std::uint32_t kCoreFlags = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE |
+                                     PKS_FLAG_ZERO_TWIST | PKS_FLAG_NO_TARGET |
+                                     PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |
+                                     PKS_FLAG_NULLSPACE_SCALED;
+
 // The header mirrors the core's enumerations and flags value for value.
 static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
                   PKS_FLAG_NEAR_SINGULAR == pks::kFlagNearSingular &&
                   PKS_FLAG_STALE == pks::kFlagStale && PKS_FLAG_ZERO_TWIST == pks::kFlagZeroTwist &&
                   PKS_FLAG_NO_TARGET == pks::kFlagNoTarget &&
                   PKS_FLAG_OUTSIDE_LIMITS == pks::kFlagOutsideLimits &&
-                  PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited,
+                  PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited &&
+                  PKS_FLAG_NULLSPACE_SCALED == pks::kFlagNullspaceScaled,
               "PKS_FLAG_* mirror pks::kFlag*");
 static_assert(PKS_ALGORITHM_MIN_NORM == static_cast<int>(pks::Algorithm::kMinNorm) &&
                   PKS_ALGORITHM_DAMPED == static_cast<int>(pks::Algorithm::kDamped) &&
@@ -625,7 +632,7 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
     x.ctl.set_last_output(so.qdot);  // what is sent, not what the core computed
   }
 
-  flags |= so.flags;
+  flags |= so.flags & kCoreFlags;
   for (int j = 0; j < N; ++j) {  // bound: N joints
     out->qdot_rad_s[j] = so.qdot(j);
     out->q_target_rad[j] = finite(so.target(j)) ? so.target(j) : in->q_rad[j];

@@ -27,7 +27,7 @@ int pks_header_only_uses_everything(void) {
   int64_t units = PKS_MAX_BUDGET_UNITS;
   uint32_t flags = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE |
                    PKS_FLAG_ZERO_TWIST | PKS_FLAG_NO_TARGET | PKS_FLAG_OUTSIDE_LIMITS |
-                   PKS_FLAG_ACCEL_LIMITED | PKS_FLAG_DEADLINE_OVERRUN;
+                   PKS_FLAG_ACCEL_LIMITED | PKS_FLAG_DEADLINE_OVERRUN | PKS_FLAG_NULLSPACE_SCALED;
   pks_status_t st = pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper");
   cfg.port = port;
   cfg.profile = PKS_PROFILE_MCU;

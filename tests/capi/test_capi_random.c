@@ -223,6 +223,9 @@ static void run_random(void** s) {
           cfg.port.now_ns != NULL && pks_rng_uniform(&r) < 0.3 ? 2000 + pks_rng_int(&r, 50000) : 0;
 
       st = pks_step(c, &in, &b, &out);
+      /* Without a deadline there is no overrun (the core's own flags must not leak into it). */
+      if (st == PKS_OK && b.budget_ns == 0 && (out.flags & PKS_FLAG_DEADLINE_OVERRUN))
+        fail_at("PKS_FLAG_DEADLINE_OVERRUN without budget_ns", cyc, episode);
       if (st != want) {
         char msg[160];
         sprintf(msg, "status %d (%s), expected %d (fault %d)", (int)st, pks_status_str(st),
@@ -284,13 +287,14 @@ static void run_random(void** s) {
   printf("test_capi_random: %d episodes, %ld cycles, %ld rejected calls\n", episode, total, errors);
   printf(
       "  flags: saturated %ld, near-singular %ld, stale %ld, zero %ld, no-target %ld, "
-      "outside %ld, accel %ld, overrun %ld, restarted %ld\n",
+      "outside %ld, accel %ld, overrun %ld, nullspace-scaled %ld\n",
       flagged[0], flagged[1], flagged[2], flagged[3], flagged[4], flagged[5], flagged[6],
       flagged[7], flagged[8]);
   /* The run must have exercised the states it checks: saturation, singularity, staleness, zero
    * twist, outside a limit, output acceleration limit. */
   for (i = 0; i < 7; ++i)
     if (i != 4) assert_true(flagged[i] > 0);
+  assert_true(flagged[8] > 0); /* nullspace scaling */
   pks_block_free(&blocks[0]);
   pks_block_free(&blocks[1]);
 }

@@ -32,7 +32,8 @@ enum : std::uint32_t {
   kFlagNoTarget = 1u << 4,       // PrediKCS has no arm yet: min-norm with no nullspace term
   kFlagOutsideLimits = 1u << 5,  // a bounded joint is outside its range: only motion back
   kFlagAccelLimited = 1u << 6,   // the optional output acceleration limit acted
-  kFlagNullspaceScaled = 1u << 7,  // the nullspace term was shortened to stay within limits
+  // Bit 7 is the C ABI's PKS_FLAG_DEADLINE_OVERRUN (the C layer's own); the core never sets it.
+  kFlagNullspaceScaled = 1u << 8,  // the nullspace term was shortened to stay within limits
 };
 
 // A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
