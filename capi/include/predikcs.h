@@ -315,6 +315,10 @@ typedef struct pks_config_t {
   double period_s;           /* control period the output is held for, [1e-4, 10] */
   double accel_limit_rad_s2; /* stale ramp, optional output limit, rollout plant, [1e-3, 1e4] */
   int32_t limit_output_accel; /* 0/1: limit |qdot - previous qdot| to accel_limit * period */
+  int32_t nullspace_within_limits; /* 0/1, default 1: shorten the nullspace term (never the task
+                                      part) to fit every joint's velocity, position and
+                                      acceleration box (PKS_FLAG_NULLSPACE_SCALED); 0 = the
+                                      original's joint-by-joint clamp of the sum */
   double plant_substep_s;    /* Euler substep of the rollout plant (PrediKCS, PrediKCT),
                                 [1e-5, predikcs.dt_s] */
   pks_clamp_t clamp;         /* PKS_CLAMP_* */

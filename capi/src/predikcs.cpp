@@ -230,6 +230,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.period_s = c.period_s;
   p.accel_limit = c.accel_limit_rad_s2;
   p.limit_output_accel = c.limit_output_accel != 0;
+  p.nullspace_within_limits = c.nullspace_within_limits != 0;
   p.clamp = c.clamp == PKS_CLAMP_SCALE ? pks::ClampMode::kScale : pks::ClampMode::kPerJoint;
   p.plant_substep_s = c.plant_substep_s;
   p.damping_max = c.damping_max;
@@ -271,6 +272,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->period_s = p.period_s;
   c->accel_limit_rad_s2 = p.accel_limit;
   c->limit_output_accel = p.limit_output_accel ? 1 : 0;
+  c->nullspace_within_limits = p.nullspace_within_limits ? 1 : 0;
   c->clamp = p.clamp == pks::ClampMode::kScale ? PKS_CLAMP_SCALE : PKS_CLAMP_PER_JOINT;
   c->plant_substep_s = p.plant_substep_s;
   c->damping_max = p.damping_max;
@@ -328,7 +330,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
   if (c.algorithm < PKS_ALGORITHM_MIN_NORM || c.algorithm > PKS_ALGORITHM_PREDIKCS ||
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
       (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
-      (c.limit_output_accel != 0 && c.limit_output_accel != 1))
+      (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
+      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1))
     return PKS_ERR_BAD_ENUM;
 
   const Range r[] = {

@@ -79,6 +79,7 @@ static const ifield_t kInts[] = {
     IF(profile, 0, 1),
     IF(algorithm, 0, 4),
     IF(limit_output_accel, 0, 1),
+    IF(nullspace_within_limits, 0, 1),
     IF(clamp, 0, 1),
     IF(op.model, 0, 1),
     IF(predikcs.rollouts_per_arm, 1, 17),

@@ -232,6 +232,7 @@ static void m_algorithm(pks_config_t* c) { c->algorithm = 5; }
 static void m_clamp(pks_config_t* c) { c->clamp = 2; }
 static void m_op_model(pks_config_t* c) { c->op.model = -1; }
 static void m_bool(pks_config_t* c) { c->limit_output_accel = 2; }
+static void m_bool_nullspace(pks_config_t* c) { c->nullspace_within_limits = -1; }
 static void m_nan_period(pks_config_t* c) { c->period_s = NAN; }
 static void m_inf_alpha(pks_config_t* c) { c->predikcs.alpha = INFINITY; }
 static void m_nan_reward(pks_config_t* c) { c->predikct.reward.distance = NAN; }
@@ -300,6 +301,7 @@ static void test_init_errors(void** s) {
   assert_int_equal(init_with(m_clamp), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_op_model), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_bool), PKS_ERR_BAD_ENUM);
+  assert_int_equal(init_with(m_bool_nullspace), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_nan_period), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_inf_alpha), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_nan_reward), PKS_ERR_NOT_FINITE);

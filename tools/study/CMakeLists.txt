@@ -15,7 +15,7 @@ add_library(pks_study STATIC
   src/sim.cpp
 )
 target_include_directories(pks_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pks_study PUBLIC pks_core pks_robots PRIVATE Ceres::ceres Threads::Threads)
+target_link_libraries(pks_study PUBLIC pks_core pks_robots PRIVATE predikcs Ceres::ceres Threads::Threads)
 target_compile_options(pks_study PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})
 
 add_executable(pks-study src/pks_study_main.cpp)

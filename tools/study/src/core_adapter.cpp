@@ -1,67 +1,74 @@
-// The adapter between the study and the core's controllers: the ONLY file of the study that
-// touches pks::Controller. When the C ABI (capi/) is used instead, only this file changes:
-// pks_config_default(preset) + field overrides, pks_init in caller memory, pks_set_goals,
-// pks_step with a step-count budget.
+// The adapter between the study and the library: the ONLY file of the study that touches the
+// controllers of core/, and it does so through the C ABI (capi/include/predikcs.h) exactly as a
+// user's control loop would: pks_config_default(preset) + field overrides, pks_init in memory
+// the study owns, pks_set_goals, one pks_step per cycle with a step-count budget. Any refused
+// call is an error of the study, reported with the library's own status text.
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
-#include "pks/controller.hpp"
+#include "pks/pose.hpp"
 #include "pks_study/controllers.hpp"
+#include "predikcs.h"
 
 namespace pks_study {
 
 namespace {
 
-using Profile = pks::ProfileDesktop;
-using Ctl = pks::Controller<Profile>;
-constexpr int N = Profile::kDof;
-
-pks::Preset preset_of(const std::string& kind) {
-  if (kind == "min-norm") return pks::Preset::kMinNorm;
-  if (kind == "damped") return pks::Preset::kDamped;
-  if (kind == "gradient-projection") return pks::Preset::kGradientProjection;
-  if (kind == "predikct") return pks::Preset::kPrediKCT;
-  if (kind == "predikcs-short") return pks::Preset::kPrediKCSShort;
-  if (kind == "predikcs-long") return pks::Preset::kPrediKCSLong;
-  if (kind == "predikcs-on-robot") return pks::Preset::kPrediKCSOnRobot;
+pks_preset_t preset_of(const std::string& kind) {
+  if (kind == "min-norm") return PKS_PRESET_MIN_NORM;
+  if (kind == "damped") return PKS_PRESET_DAMPED;
+  if (kind == "gradient-projection") return PKS_PRESET_GRADIENT_PROJECTION;
+  if (kind == "predikct") return PKS_PRESET_PREDIKCT;
+  if (kind == "predikcs-short") return PKS_PRESET_PREDIKCS_SHORT;
+  if (kind == "predikcs-long") return PKS_PRESET_PREDIKCS_LONG;
+  if (kind == "predikcs-on-robot") return PKS_PRESET_PREDIKCS_ON_ROBOT;
   throw std::runtime_error("not a core controller kind: '" + kind + "'");
 }
 
-// Applies a spec's overrides to the core's parameters. Keys that belong to the study or to the
-// IK-target controller are skipped here.
-void apply(const ControllerSpec& s, pks::Params* p) {
+void check(pks_status_t st, const std::string& label, const char* what) {
+  if (st != PKS_OK)
+    throw std::runtime_error("controller '" + label + "': " + what + " failed: " +
+                             pks_status_str(st));
+}
+
+// Applies a spec's overrides to the configuration. Keys that belong to the study or to the
+// IK-target controller are skipped here. The C ABI validates every value at pks_init.
+void apply(const ControllerSpec& s, pks_config_t* c) {
   for (const auto& kv : s.params) {
     const std::string& k = kv.first;
     const double v = kv.second;
-    if (k == "alpha") p->alpha = v;
-    else if (k == "w") p->w = v;
-    else if (k == "k") p->k = static_cast<int>(v);
-    else if (k == "h") p->h = v;
-    else if (k == "tau") p->tau = v;
-    else if (k == "dt") p->dt = v;
-    else if (k == "gamma") p->gamma = v;
-    else if (k == "voo_tries") p->voo_tries = static_cast<int>(v);
-    else if (k == "voo_sigma_frac") p->voo_sigma_frac = v;
-    else if (k == "align_threshold") p->align_threshold = v;
-    else if (k == "best_hysteresis") p->best_hysteresis = v;
-    else if (k == "reward_distance") p->reward.distance = v;
-    else if (k == "reward_manipulability") p->reward.manipulability = v;
-    else if (k == "reward_joint_limit") p->reward.joint_limit = v;
-    else if (k == "reward_limit_zone") p->reward.limit_zone = v;
-    else if (k == "op_model") p->op_model = v != 0.0 ? pks::OperatorModelKind::kLine : pks::OperatorModelKind::kGoal;
-    else if (k == "op_noise_frac") p->op_noise_frac = v;
-    else if (k == "op_min_speed") p->op_min_speed = v;
-    else if (k == "goal_dt") p->goal_dt = v;
-    else if (k == "line_noise") p->line_noise = v;
-    else if (k == "damping") p->damping = v;
-    else if (k == "damping_max") p->damping_max = v;
-    else if (k == "damping_m0") p->damping_manip_threshold = v;
-    else if (k == "gradient_gain") p->gradient_gain = v;
-    else if (k == "nullspace_within_limits") p->nullspace_within_limits = v != 0.0;
-    else if (k == "accel_limit") p->accel_limit = v;
-    else if (k == "limit_output_accel") p->limit_output_accel = v != 0.0;
-    else if (k == "seed_offset") p->seed += static_cast<std::uint64_t>(v);
+    const auto i32 = [&] { return static_cast<std::int32_t>(v); };
+    if (k == "alpha") c->predikcs.alpha = v;
+    else if (k == "w") c->predikcs.voo_uniform_prob = v;
+    else if (k == "k") c->predikcs.rollouts_per_arm = i32();
+    else if (k == "h") c->predikcs.horizon_s = v;
+    else if (k == "tau") c->predikcs.window_s = v;
+    else if (k == "dt") c->predikcs.dt_s = v;
+    else if (k == "gamma") c->predikcs.gamma = v;
+    else if (k == "voo_tries") c->predikcs.voo_tries = i32();
+    else if (k == "voo_sigma_frac") c->predikcs.voo_sigma_frac = v;
+    else if (k == "align_threshold") c->predikcs.align_threshold_rad = v;
+    else if (k == "best_hysteresis") c->predikcs.best_hysteresis = v;
+    else if (k == "reward_distance") c->predikcs.reward.distance = v;
+    else if (k == "reward_manipulability") c->predikcs.reward.manipulability = v;
+    else if (k == "reward_joint_limit") c->predikcs.reward.joint_limit = v;
+    else if (k == "reward_limit_zone") c->predikcs.reward.limit_zone_rad = v;
+    else if (k == "op_model") c->op.model = v != 0.0 ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
+    else if (k == "op_noise_frac") c->op.noise_frac = v;
+    else if (k == "op_min_speed") c->op.min_speed = v;
+    else if (k == "goal_dt") c->op.goal_dt_s = v;
+    else if (k == "line_noise") c->op.line_noise = v;
+    else if (k == "damping") c->damping = v;
+    else if (k == "damping_max") c->damping_max = v;
+    else if (k == "damping_m0") c->damping_manip_threshold = v;
+    else if (k == "gradient_gain") c->gradient_gain = v;
+    else if (k == "nullspace_within_limits") c->nullspace_within_limits = v != 0.0 ? 1 : 0;
+    else if (k == "accel_limit") c->accel_limit_rad_s2 = v;
+    else if (k == "limit_output_accel") c->limit_output_accel = v != 0.0 ? 1 : 0;
+    else if (k == "seed_offset") c->seed += static_cast<std::uint64_t>(v);
     else if (k == "budget_steps") continue;
     else if (k.rfind("ik_", 0) == 0)
       throw std::runtime_error("controller '" + s.label + "': '" + k + "' is an ik-target parameter");
@@ -72,50 +79,83 @@ void apply(const ControllerSpec& s, pks::Params* p) {
 
 class CoreController final : public TwistController {
  public:
-  explicit CoreController(const ControllerSetup& s) : ctl_(new Ctl()) {
-    pks::Params p = pks::preset_params(preset_of(s.spec.kind));
-    p.seed = s.seed;
-    p.period_s = s.period_s;  // the guards' and accel box's period is the control period
-    apply(s.spec, &p);
-    budget_ = static_cast<std::int64_t>(spec_param(s.spec, "budget_steps", static_cast<double>(s.budget_steps)));
-    const pks::CoreStatus st = ctl_->init(p, s.robot);
-    if (st != pks::CoreStatus::kOk)
-      throw std::runtime_error("controller '" + s.spec.label + "': core init failed (status " +
-                               std::to_string(static_cast<int>(st)) + ")");
+  explicit CoreController(const ControllerSetup& s) : label_(s.spec.label) {
+    pks_config_t cfg;
+    check(pks_config_default(&cfg, preset_of(s.spec.kind), s.robot->name), label_,
+          "pks_config_default");
+    cfg.seed = s.seed;
+    cfg.period_s = s.period_s;  // the guards' and accel box's period is the control period
+    apply(s.spec, &cfg);
+    budget_ = static_cast<std::int64_t>(
+        spec_param(s.spec, "budget_steps", static_cast<double>(s.budget_steps)));
+    dof_ = s.robot->dof;
+    // The caller owns the memory (megabytes for the desktop profile): here, the heap.
+    const std::size_t align = pks_controller_align();
+    size_ = (pks_controller_size(cfg.profile) + align - 1) / align * align;
+    mem_ = std::aligned_alloc(align, size_);
+    if (mem_ == nullptr) throw std::runtime_error("controller '" + label_ + "': out of memory");
+    const pks_status_t st = pks_init(mem_, size_, &cfg, &ctl_);
+    if (st != PKS_OK) {
+      std::free(mem_);
+      check(st, label_, "pks_init");
+    }
+    algorithm_ = cfg.algorithm;
   }
+  ~CoreController() override { std::free(mem_); }
+  CoreController(const CoreController&) = delete;
+  CoreController& operator=(const CoreController&) = delete;
 
   void set_goals(const std::vector<pks::Pose>& goals) override {
-    if (!ctl_->operator_model().set_goals(goals.data(), static_cast<int>(goals.size())))
-      throw std::runtime_error("too many goals for the controller profile");
+    std::vector<pks_pose_t> g(goals.size());
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const pks::Quat quat(goals[i].R);
+      for (int a = 0; a < 3; ++a) g[i].pos_m[a] = goals[i].p(a);
+      g[i].quat_wxyz[0] = quat.w();
+      g[i].quat_wxyz[1] = quat.x();
+      g[i].quat_wxyz[2] = quat.y();
+      g[i].quat_wxyz[3] = quat.z();
+    }
+    check(pks_set_goals(ctl_, g.data(), static_cast<std::int32_t>(g.size())), label_,
+          "pks_set_goals");
   }
 
   void step(const CycleIn& in, double* qdot, CycleStats* stats) override {
-    pks::StepInput<N> si;
-    for (int j = 0; j < N; ++j) {
-      si.q(j) = in.q[j];
-      si.v(j) = in.v[j];
+    pks_input_t x;
+    std::memset(&x, 0, sizeof(x));
+    x.dof = dof_;
+    x.has_qdot = 1;
+    for (int j = 0; j < dof_; ++j) {
+      x.q_rad[j] = in.q[j];
+      x.qdot_rad_s[j] = in.v[j];
     }
-    for (int i = 0; i < 6; ++i) si.twist(i) = in.twist[i];
-    si.twist_time_s = in.twist_time_s;
-    si.now_s = in.now_s;
-    si.gripper_event = in.gripper_event;
-    pks::Budget b;
-    b.steps = in.budget_steps >= 0 ? in.budget_steps : budget_;
-    pks::StepOutput<N> out;
-    ctl_->step(si, b, &out);
-    for (int j = 0; j < N; ++j) qdot[j] = out.qdot(j);
+    for (int i = 0; i < 3; ++i) {
+      x.twist_lin_m_s[i] = in.twist[i];
+      x.twist_ang_rad_s[i] = in.twist[3 + i];
+    }
+    x.twist_time_s = in.twist_time_s;
+    x.now_s = in.now_s;
+    x.gripper_events = in.gripper_event ? 1u : 0u;
+    pks_budget_t b = {in.budget_steps >= 0 ? in.budget_steps : budget_, 0};
+    pks_output_t out;
+    check(pks_step(ctl_, &x, &b, &out), label_, "pks_step");
+    for (int j = 0; j < dof_; ++j) qdot[j] = out.qdot_rad_s[j];
     if (stats) {
       stats->search_units = out.search_units;
       stats->flags = out.flags;
-      stats->nullspace_scaled = (out.flags & pks::kFlagNullspaceScaled) != 0;
-      stats->has_target = ctl_->params().algorithm == pks::Algorithm::kPrediKCS &&
-                          (out.flags & (pks::kFlagNoTarget | pks::kFlagZeroTwist | pks::kFlagStale)) == 0;
-      for (int j = 0; j < N; ++j) stats->target[j] = out.target(j);
+      stats->nullspace_scaled = (out.flags & PKS_FLAG_NULLSPACE_SCALED) != 0;
+      stats->has_target = algorithm_ == PKS_ALGORITHM_PREDIKCS &&
+                          (out.flags & (PKS_FLAG_NO_TARGET | PKS_FLAG_ZERO_TWIST | PKS_FLAG_STALE)) == 0;
+      for (int j = 0; j < dof_; ++j) stats->target[j] = out.q_target_rad[j];
     }
   }
 
  private:
-  std::unique_ptr<Ctl> ctl_;  // megabytes: on the heap
+  std::string label_;
+  void* mem_ = nullptr;
+  std::size_t size_ = 0;
+  pks_controller_t* ctl_ = nullptr;
+  pks_algorithm_t algorithm_ = PKS_ALGORITHM_MIN_NORM;
+  std::int32_t dof_ = 0;
   std::int64_t budget_ = 0;
 };
 
