@@ -190,6 +190,9 @@ enum pks_joint_type_code {
 #define PKS_FLAG_OUTSIDE_LIMITS (1u << 5)   /* a bounded joint is outside its range: only back */
 #define PKS_FLAG_ACCEL_LIMITED (1u << 6)    /* the optional output acceleration limit acted */
 #define PKS_FLAG_DEADLINE_OVERRUN (1u << 7) /* the call ended after its budget_ns deadline */
+#define PKS_FLAG_NULLSPACE_SCALED (1u << 8) /* the nullspace term was shortened (never the task
+                                               part) so that the output fits every joint's
+                                               velocity, position and acceleration box */
 
 /* ---------------------------------------------------------------------------------------------
  * Compiled-in robots and profiles. */
@@ -282,6 +285,9 @@ typedef struct pks_predikcs_config_t {
   int32_t voo_tries;       /* 1 .. 64 */
   double voo_sigma_frac;   /* Gaussian variance as a fraction of the joint range, [0, 10] */
   double align_threshold_rad; /* discard rule of eq. 13, [0, 100] */
+  double best_hysteresis;  /* not in the paper: last cycle's best arm is displaced only by an arm
+                              whose value beats its own by this fraction of |its value|, [0, 10];
+                              0 (every preset) = the paper's argmax */
   pks_reward_t reward;
 } pks_predikcs_config_t;
 
@@ -309,6 +315,10 @@ typedef struct pks_config_t {
   double period_s;           /* control period the output is held for, [1e-4, 10] */
   double accel_limit_rad_s2; /* stale ramp, optional output limit, rollout plant, [1e-3, 1e4] */
   int32_t limit_output_accel; /* 0/1: limit |qdot - previous qdot| to accel_limit * period */
+  int32_t nullspace_within_limits; /* 0/1, default 1: shorten the nullspace term (never the task
+                                      part) to fit every joint's velocity, position and
+                                      acceleration box (PKS_FLAG_NULLSPACE_SCALED); 0 = the
+                                      original's joint-by-joint clamp of the sum */
   double plant_substep_s;    /* Euler substep of the rollout plant (PrediKCS, PrediKCT),
                                 [1e-5, predikcs.dt_s] */
   pks_clamp_t clamp;         /* PKS_CLAMP_* */

@@ -24,13 +24,20 @@ static_assert(ProfileDesktop::kDof == N && ProfileMcu::kDof == N,
 static_assert(ProfileDesktop::kMaxGoals <= PKS_MAX_GOALS && ProfileMcu::kMaxGoals <= PKS_MAX_GOALS,
               "PKS_MAX_GOALS covers every profile");
 
+// The core's flags the C layer passes on (PKS_FLAG_DEADLINE_OVERRUN is the C layer's own).
+constexpr std::uint32_t kCoreFlags = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE |
+                                     PKS_FLAG_ZERO_TWIST | PKS_FLAG_NO_TARGET |
+                                     PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |
+                                     PKS_FLAG_NULLSPACE_SCALED;
+
 // The header mirrors the core's enumerations and flags value for value.
 static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
                   PKS_FLAG_NEAR_SINGULAR == pks::kFlagNearSingular &&
                   PKS_FLAG_STALE == pks::kFlagStale && PKS_FLAG_ZERO_TWIST == pks::kFlagZeroTwist &&
                   PKS_FLAG_NO_TARGET == pks::kFlagNoTarget &&
                   PKS_FLAG_OUTSIDE_LIMITS == pks::kFlagOutsideLimits &&
-                  PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited,
+                  PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited &&
+                  PKS_FLAG_NULLSPACE_SCALED == pks::kFlagNullspaceScaled,
               "PKS_FLAG_* mirror pks::kFlag*");
 static_assert(PKS_ALGORITHM_MIN_NORM == static_cast<int>(pks::Algorithm::kMinNorm) &&
                   PKS_ALGORITHM_DAMPED == static_cast<int>(pks::Algorithm::kDamped) &&
@@ -223,6 +230,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.period_s = c.period_s;
   p.accel_limit = c.accel_limit_rad_s2;
   p.limit_output_accel = c.limit_output_accel != 0;
+  p.nullspace_within_limits = c.nullspace_within_limits != 0;
   p.clamp = c.clamp == PKS_CLAMP_SCALE ? pks::ClampMode::kScale : pks::ClampMode::kPerJoint;
   p.plant_substep_s = c.plant_substep_s;
   p.damping_max = c.damping_max;
@@ -240,6 +248,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.voo_tries = c.predikcs.voo_tries;
   p.voo_sigma_frac = c.predikcs.voo_sigma_frac;
   p.align_threshold = c.predikcs.align_threshold_rad;
+  p.best_hysteresis = c.predikcs.best_hysteresis;
   reward_to(c.predikcs.reward, &p.reward);
   p.op_model = c.op.model == PKS_OP_MODEL_LINE ? pks::OperatorModelKind::kLine
                                                : pks::OperatorModelKind::kGoal;
@@ -263,6 +272,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->period_s = p.period_s;
   c->accel_limit_rad_s2 = p.accel_limit;
   c->limit_output_accel = p.limit_output_accel ? 1 : 0;
+  c->nullspace_within_limits = p.nullspace_within_limits ? 1 : 0;
   c->clamp = p.clamp == pks::ClampMode::kScale ? PKS_CLAMP_SCALE : PKS_CLAMP_PER_JOINT;
   c->plant_substep_s = p.plant_substep_s;
   c->damping_max = p.damping_max;
@@ -280,6 +290,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.voo_tries = p.voo_tries;
   c->predikcs.voo_sigma_frac = p.voo_sigma_frac;
   c->predikcs.align_threshold_rad = p.align_threshold;
+  c->predikcs.best_hysteresis = p.best_hysteresis;
   reward_from(p.reward, &c->predikcs.reward);
   c->op.model = p.op_model == pks::OperatorModelKind::kLine ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
   c->op.noise_frac = p.op_noise_frac;
@@ -319,7 +330,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
   if (c.algorithm < PKS_ALGORITHM_MIN_NORM || c.algorithm > PKS_ALGORITHM_PREDIKCS ||
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
       (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
-      (c.limit_output_accel != 0 && c.limit_output_accel != 1))
+      (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
+      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1))
     return PKS_ERR_BAD_ENUM;
 
   const Range r[] = {
@@ -346,11 +358,12 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikcs.gamma, 0.0, 1.0},
       {c.predikcs.voo_sigma_frac, 0.0, 10.0},
       {c.predikcs.align_threshold_rad, 0.0, 100.0},
+      {c.predikcs.best_hysteresis, 0.0, 10.0},
       {c.predikct.window_s, 1e-3, 100.0},
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 26 fields
+  for (const Range& x : r)  // bound: 27 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -622,7 +635,7 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
     x.ctl.set_last_output(so.qdot);  // what is sent, not what the core computed
   }
 
-  flags |= so.flags;
+  flags |= so.flags & kCoreFlags;
   for (int j = 0; j < N; ++j) {  // bound: N joints
     out->qdot_rad_s[j] = so.qdot(j);
     out->q_target_rad[j] = finite(so.target(j)) ? so.target(j) : in->q_rad[j];

@@ -32,7 +32,8 @@ enum : std::uint32_t {
   kFlagNoTarget = 1u << 4,       // PrediKCS has no arm yet: min-norm with no nullspace term
   kFlagOutsideLimits = 1u << 5,  // a bounded joint is outside its range: only motion back
   kFlagAccelLimited = 1u << 6,   // the optional output acceleration limit acted
-  kFlagNullspaceScaled = 1u << 7,  // the nullspace term was shortened to stay within limits
+  // Bit 7 is the C ABI's PKS_FLAG_DEADLINE_OVERRUN (the C layer's own); the core never sets it.
+  kFlagNullspaceScaled = 1u << 8,  // the nullspace term was shortened to stay within limits
 };
 
 // A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
@@ -77,9 +78,9 @@ class Controller {
       if (!(x > 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double nonneg[] = {p.damping_max, p.damping_manip_threshold, p.damping, p.h, p.tau,
                              p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
-                             p.voo_sigma_frac, p.align_threshold, p.gradient_gain,
+                             p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
                              p.reward.limit_zone, p.tree_reward.limit_zone};
-    for (double x : nonneg)  // bound: 14
+    for (double x : nonneg)  // bound: 15
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double unit[] = {p.w, p.gamma, p.tree_gamma};
     for (double x : unit)  // bound: 3
