@@ -15,6 +15,7 @@
 #include <cstring>
 #include <string>
 
+#include "pks_study/cli.hpp"
 #include "pks_study/sim.hpp"
 
 namespace {
@@ -34,16 +35,6 @@ std::string self_dir() {
   return s.substr(0, s.rfind('/'));
 }
 
-bool make_dirs(const std::string& path) {
-  std::string cur;
-  for (size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == '/') {
-      if (!cur.empty() && mkdir(cur.c_str(), 0777) != 0 && errno != EEXIST) return false;
-    }
-    if (i < path.size()) cur += path[i];
-  }
-  return true;
-}
 
 std::string shell_quote(const std::string& s) {
   std::string o = "'";
@@ -57,26 +48,11 @@ int main(int argc, char** argv) {
   std::string scenario, out;
   pks_study::StudyOptions opt;
   bool report = true, check_only = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "pks-study: %s needs a value\n", what);
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto int_value = [&](const char* what, long lo, long hi) -> long {
-      const std::string v = value(what);
-      char* end = nullptr;
-      const long x = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != 0 || x < lo || x > hi) {
-        std::fprintf(stderr, "pks-study: bad value '%s' for %s\n", v.c_str(), what);
-        std::exit(2);
-      }
-      return x;
-    };
+  pks_study::Args args("pks-study", argc, argv, usage);
+  while (args.next()) {
+    const std::string a = args.arg();
+    auto value = [&](const char* what) { return args.value(what); };
+    auto int_value = [&](const char* what, long lo, long hi) { return args.int_value(what, lo, hi); };
     if (a == "--scenario") scenario = value("--scenario");
     else if (a == "--out") out = value("--out");
     else if (a == "--participants") opt.participants = static_cast<int>(int_value("--participants", 1, 1000));
@@ -111,7 +87,7 @@ int main(int argc, char** argv) {
       }
       return ok ? 0 : 1;
     }
-    if (!make_dirs(out)) {
+    if (!pks_study::make_dirs(out)) {
       std::fprintf(stderr, "pks-study: cannot create %s\n", out.c_str());
       return 1;
     }

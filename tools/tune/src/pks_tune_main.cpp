@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "pks_study/cli.hpp"
 #include "pks_tune/tune.hpp"
 
 namespace {
@@ -27,16 +28,6 @@ void usage() {
                "                [--outcome-s S] [--arms N] [--max-time S] [--decision-every CYCLES]\n");
 }
 
-bool make_dirs(const std::string& path) {
-  std::string cur;
-  for (size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == '/') {
-      if (!cur.empty() && mkdir(cur.c_str(), 0777) != 0 && errno != EEXIST) return false;
-    }
-    if (i < path.size()) cur += path[i];
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -44,26 +35,11 @@ int main(int argc, char** argv) {
   pks_tune::TuneOptions opt;
   bool quick = false;
   int rounds = -1, participants = -1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "pks-tune: %s needs a value\n", what);
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto int_value = [&](const char* what, long lo, long hi) -> long {
-      const std::string v = value(what);
-      char* end = nullptr;
-      const long x = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != 0 || x < lo || x > hi) {
-        std::fprintf(stderr, "pks-tune: bad value '%s' for %s\n", v.c_str(), what);
-        std::exit(2);
-      }
-      return x;
-    };
+  pks_study::Args args("pks-tune", argc, argv, usage);
+  while (args.next()) {
+    const std::string a = args.arg();
+    auto value = [&](const char* what) { return args.value(what); };
+    auto int_value = [&](const char* what, long lo, long hi) { return args.int_value(what, lo, hi); };
     if (a == "--train") opt.train.push_back(value("--train"));
     else if (a == "--heldout") opt.heldout.push_back(value("--heldout"));
     else if (a == "--out") opt.out = value("--out");
@@ -110,7 +86,7 @@ int main(int argc, char** argv) {
   }
   if (rounds > 0) opt.rounds = rounds;
   if (participants > 0) opt.participants = participants;
-  if (!make_dirs(opt.out)) {
+  if (!pks_study::make_dirs(opt.out)) {
     std::fprintf(stderr, "pks-tune: cannot create %s\n", opt.out.c_str());
     return 1;
   }
