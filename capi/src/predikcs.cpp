@@ -578,22 +578,24 @@ template <class P>
 pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t* budget,
                        pks_output_t* out) {
   Common& c = x.c;
-  if (out == nullptr) return fail(c, PKS_ERR_NULL);
+  // A re-entrant call comes from the clock callback, not from the loop: the outer call's output
+  // is what gets commanded, so it changes nothing (whatever its arguments).
+  if (c.h.busy) {
+    if (out != nullptr) out->status = PKS_ERR_REENTRANT;
+    return fail(c, PKS_ERR_REENTRANT);
+  }
+  // Any other refused cycle commands rest, and the core is told so: the next cycle's stale ramp
+  // and acceleration box start from the zero that was sent.
+  if (out == nullptr) {
+    commanded_zero(x);
+    return fail(c, PKS_ERR_NULL);
+  }
   out->dof = N;  // pks_step zeroed the rest
   pks_budget_t b = {0, 0};
   if (budget != nullptr) b = *budget;
-  pks_status_t st = PKS_OK;
-  if (in == nullptr)
-    st = PKS_ERR_NULL;
-  else if (c.h.busy)
-    st = PKS_ERR_REENTRANT;
-  else
-    st = check_input(x, *in, b);
+  const pks_status_t st = in == nullptr ? PKS_ERR_NULL : check_input(x, *in, b);
   if (st != PKS_OK) {
-    // A refused cycle commands rest, and the core is told so: the next cycle's stale ramp and
-    // acceleration box start from the zero that was sent. (A re-entrant call comes from the
-    // clock callback, not from the loop: the outer call's output is what gets commanded.)
-    if (st != PKS_ERR_REENTRANT) commanded_zero(x);
+    commanded_zero(x);
     out->status = st;
     return fail(c, st);
   }

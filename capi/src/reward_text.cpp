@@ -2,9 +2,10 @@
 // caller's buffer into a pks_reward_t. No allocation, no libc I/O, no locale, every loop bounded
 // by the text's length; the output is written only when the whole text is valid.
 //
-// Numbers are converted exactly (correctly rounded, as strtod would) when they have at most 15
-// significant digits and a decimal exponent within +-22: one exact integer and one exact power
-// of ten, one IEEE division or multiplication. Longer numbers are accepted with a few ulp of
+// Numbers are converted exactly (correctly rounded, as strtod would) when their digits form an
+// integer mantissa of at most 15 digits whose power of ten (the written exponent less the digits
+// after the point) is within +-22: one exact integer and one exact power of ten, one IEEE
+// division or multiplication (e.g. 1.5e-21 is 15e-22: exact; 1.5e-22 is 15e-23: not). Longer numbers are accepted with a few ulp of
 // error; pks-tune writes 4 significant digits, so its files always take the exact path.
 #include <cstddef>
 #include <cstdint>

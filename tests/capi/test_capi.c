@@ -591,7 +591,7 @@ typedef struct reenter_t {
   pks_controller_t* c;
   int64_t t;
   int calls;
-  pks_status_t step, search, goals, clear, belief, reset, init, fk;
+  pks_status_t step, step_null_in, step_null_out, search, goals, clear, belief, reset, init, fk;
 } reenter_t;
 static reenter_t g_re;
 static pks_config_t g_re_cfg;
@@ -605,6 +605,10 @@ static int64_t reentering_clock(void* ctx) {
     pks_pose_t pose;
     pks_controller_t* c2 = NULL;
     r->step = pks_step(r->c, &in, &b, &out);
+    /* Whatever the arguments: a NULL input or output is still a re-entrant call, which must not
+     * touch the outer call's state (its last output). */
+    r->step_null_in = pks_step(r->c, NULL, &b, &out);
+    r->step_null_out = pks_step(r->c, &in, &b, NULL);
     r->search = pks_search(r->c, &b, NULL);
     r->goals = pks_set_goals(r->c, NULL, 0);
     r->clear = pks_clear_goals(r->c);
@@ -636,6 +640,8 @@ static void test_reentrant(void** s) {
   assert_null(pks_checker_step(&k, &in, PKS_OK, &out));
   assert_true(g_re.calls > 2);
   assert_int_equal(g_re.step, PKS_ERR_REENTRANT);
+  assert_int_equal(g_re.step_null_in, PKS_ERR_REENTRANT);
+  assert_int_equal(g_re.step_null_out, PKS_ERR_REENTRANT);
   assert_int_equal(g_re.search, PKS_ERR_REENTRANT);
   assert_int_equal(g_re.goals, PKS_ERR_REENTRANT);
   assert_int_equal(g_re.clear, PKS_ERR_REENTRANT);
@@ -643,7 +649,7 @@ static void test_reentrant(void** s) {
   assert_int_equal(g_re.reset, PKS_ERR_REENTRANT);
   assert_int_equal(g_re.init, PKS_ERR_REENTRANT);
   assert_int_equal(g_re.fk, PKS_OK); /* read-only queries are allowed */
-  assert_int_equal(diag(c).rejected_calls, 6);
+  assert_int_equal(diag(c).rejected_calls, 8);
   /* Still usable, and no longer busy. */
   in = pks_input_at(kPksHomeQ, 0.05, 0.2);
   assert_int_equal(pks_step(c, &in, NULL, &out), PKS_OK);
@@ -927,6 +933,19 @@ static void test_accel_limit_after_error(void** s) {
   in.now_s = (now += 0.1);
   assert_int_equal(pks_step(c, &in, NULL, &out), PKS_ERR_NOT_FINITE);
   /* The zero that was sent is where the acceleration box starts. */
+  in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
+  out = step_ok(c, &in, 0);
+  for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));
+  /* The same after a call refused for a NULL output (the caller has nothing to send). */
+  for (i = 0; i < 20; ++i) {
+    in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
+    out = step_ok(c, &in, 0);
+  }
+  vmax = 0.0;
+  for (j = 0; j < PKS_MAX_DOF; ++j) vmax = fmax(vmax, fabs(out.qdot_rad_s[j]));
+  assert_true(vmax > 2.0 * dv);
+  in.now_s = (now += 0.1);
+  assert_int_equal(pks_step(c, &in, NULL, NULL), PKS_ERR_NULL);
   in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
   out = step_ok(c, &in, 0);
   for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));

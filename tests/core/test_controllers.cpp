@@ -193,6 +193,23 @@ static void test_best_hysteresis(void** s) {
   assert_int_equal(unexplained, 0);
 }
 
+// The Voronoi scan's fast distance is Chain::difference(a, b).squaredNorm() bit for bit,
+// continuous joints (wrapped) included, far beyond +-pi.
+static void test_voronoi_distance_exact(void** s) {
+  (void)s;
+  auto c = make(Preset::kPrediKCSLong, 1);
+  Gen g(2024);
+  long differ = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const Vec a = g.q_within_limits(), b = g.q_within_limits();
+    const double ref = c->chain().difference(a, b).squaredNorm();
+    const double got = c->predikcs().voronoi_dist2(a, b);
+    if (std::memcmp(&ref, &got, sizeof ref) != 0) ++differ;
+  }
+  std::printf("voronoi distance: %ld of 100000 differ from squaredNorm()\n", differ);
+  assert_int_equal(differ, 0);
+}
+
 // Empty window: no arm yet -> exactly min-norm, flagged.
 static void test_empty_window(void** s) {
   (void)s;
@@ -411,6 +428,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_nullspace_scaling),
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_best_hysteresis),
+      cmocka_unit_test(test_voronoi_distance_exact),
       cmocka_unit_test(test_property_min_norm),
       cmocka_unit_test(test_property_damped),
       cmocka_unit_test(test_property_gradient),

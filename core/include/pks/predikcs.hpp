@@ -26,6 +26,25 @@ struct SearchStats {
   std::uint64_t voo_uniform = 0, voo_gaussian = 0, voo_cell_misses = 0;
 };
 
+namespace predikcs_detail {
+
+// x[Start] + ... + x[Start + Length - 1] summed as Eigen sums a fixed-size vector without
+// vectorization (redux_novec_unroller: the first Length/2 terms, plus the rest, recursively),
+// unrolled at compile time (no run-time recursion). Length >= 1.
+template <int Start, int Length>
+struct PairwiseSum {
+  static double of(const double* x) {
+    return PairwiseSum<Start, Length / 2>::of(x) +
+           PairwiseSum<Start + Length / 2, Length - Length / 2>::of(x);
+  }
+};
+template <int Start>
+struct PairwiseSum<Start, 1> {
+  static double of(const double* x) { return x[Start]; }
+};
+
+}  // namespace predikcs_detail
+
 template <class Profile>
 class PrediKCS {
  public:
@@ -136,6 +155,8 @@ class PrediKCS {
     return n;
   }
   const SearchStats& stats() const { return stats_; }
+  // The Voronoi cells' squared joint-space distance (tests compare it with Chain::difference).
+  double voronoi_dist2(const Vec& a, const Vec& b) const { return dist2(a.data(), b.data()); }
   // Whether an arm with exactly this target is alive in the window (tests). O(kMaxArms).
   bool target_alive(const Vec& target) const {
     for (int i = 0; i < Profile::kMaxArms; ++i)  // bound: kMaxArms
@@ -337,14 +358,19 @@ class PrediKCS {
     live_[slot] = v;
   }
 
-  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared,
-  // summed joint by joint. Continuous joints take wrap_angle()'s reduction without its range
-  // test (a branch the scan of the window would mispredict about half the time): inside
-  // [-pi, pi] the reduction returns d itself or, at +-pi, -+pi, so the square is wrap_angle's.
-  // Cost: N differences.
-  double dist2(const double* a, const double* b) const { return dist2_from(a, b, 0, N, 0.0); }
-  // The sum continued over joints j0 .. j1-1 from s.
-  double dist2_from(const double* a, const double* b, int j0, int j1, double s) const {
+  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared.
+  // Continuous joints take wrap_angle()'s reduction without its range test (a branch the scan
+  // of the window would mispredict about half the time): inside [-pi, pi] the reduction returns
+  // d itself or, at +-pi, -+pi, so the square is wrap_angle's. The squares are summed in the
+  // order of Eigen's fixed-size squaredNorm() (pairwise halves, predikcs_detail::PairwiseSum),
+  // so the result is Chain::difference(a, b).squaredNorm() bit for bit
+  // (tests/core/test_controllers.cpp). Cost: N differences.
+  double dist2(const double* a, const double* b) const {
+    double sq[N];
+    squares(a, b, 0, N, sq);
+    return predikcs_detail::PairwiseSum<0, N>::of(sq);
+  }
+  void squares(const double* a, const double* b, int j0, int j1, double* sq) const {
     constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as wrap_angle()
     for (int j = j0; j < j1; ++j) {  // bound: N joints
       double d = a[j] - b[j];
@@ -353,16 +379,20 @@ class PrediKCS {
         d -= k * kTwoPi;
         d = d > kPi ? d - kTwoPi : (d < -kPi ? d + kTwoPi : d);
       }
-      s += d * d;
+      sq[j] = d * d;
     }
-    return s;
   }
-  // dist2(a, b) < bound, stopping after half the joints when the partial sum already reaches
-  // the bound (sums of squares only grow, also in rounding: the same answer as the full sum).
+  // dist2(a, b) < bound, stopping after the first half of the joints when its sum already
+  // reaches the bound: the pairwise sum's top split is that half plus the rest, and adding a
+  // non-negative number never decreases a sum in rounding, so the answer is the full sum's.
   bool closer_than(const double* a, const double* b, double bound) const {
-    const double half = dist2_from(a, b, 0, N / 2, 0.0);
-    if (!(half < bound)) return false;
-    return dist2_from(a, b, N / 2, N, half) < bound;
+    constexpr int kHalf = N / 2;
+    double sq[N];
+    squares(a, b, 0, kHalf, sq);
+    const double first = predikcs_detail::PairwiseSum<0, kHalf>::of(sq);
+    if (!(first < bound)) return false;
+    squares(a, b, kHalf, N, sq);
+    return first + predikcs_detail::PairwiseSum<kHalf, N - kHalf>::of(sq) < bound;
   }
 
   // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive

@@ -120,6 +120,7 @@ class PrediKCT {
   // sqrt(det(J J^T)) as the tree computes it for |Q| Jacobians side by side; for tests, which
   // compare it with PseudoInverse::factor(J, 0.0) + manipulability() bit for bit.
   void lane_manipulability(const Jacobian<N>* J, int n, double* m) {
+    if (n < 1 || n > kLanes) return;  // m untouched
     for (int l = 0; l < n; ++l) lane_.J[l] = J[l];  // bound: kLanes
     for (int l = 0; l < n; ++l) lane_.Jp[l] = &lane_.J[l];  // bound: kLanes
     gram(n);

@@ -37,10 +37,18 @@ void check(pks_status_t st, const std::string& label, const char* what) {
 // Applies a spec's overrides to the configuration. Keys that belong to the study or to the
 // IK-target controller are skipped here. The C ABI validates every value at pks_init.
 void apply(const ControllerSpec& s, pks_config_t* c) {
+  // reward_* (and `weights`) set the reward of the controller's own algorithm.
+  pks_reward_t& reward = s.kind == "predikct" ? c->predikct.reward : c->predikcs.reward;
   for (const auto& kv : s.params) {
     const std::string& k = kv.first;
     const double v = kv.second;
-    const auto i32 = [&] { return static_cast<std::int32_t>(v); };
+    // Integers are checked before the cast (an out-of-range cast is undefined behaviour); the
+    // C ABI validates every value's range at pks_init.
+    const auto i32 = [&] {
+      if (!(v >= -1e9 && v <= 1e9) || v != std::floor(v))
+        throw std::runtime_error("controller '" + s.label + "': '" + k + "' must be an integer");
+      return static_cast<std::int32_t>(v);
+    };
     if (k == "alpha") c->predikcs.alpha = v;
     else if (k == "w") c->predikcs.voo_uniform_prob = v;
     else if (k == "k") c->predikcs.rollouts_per_arm = i32();
@@ -52,10 +60,10 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "voo_sigma_frac") c->predikcs.voo_sigma_frac = v;
     else if (k == "align_threshold") c->predikcs.align_threshold_rad = v;
     else if (k == "best_hysteresis") c->predikcs.best_hysteresis = v;
-    else if (k == "reward_distance") c->predikcs.reward.distance = v;
-    else if (k == "reward_manipulability") c->predikcs.reward.manipulability = v;
-    else if (k == "reward_joint_limit") c->predikcs.reward.joint_limit = v;
-    else if (k == "reward_limit_zone") c->predikcs.reward.limit_zone_rad = v;
+    else if (k == "reward_distance") reward.distance = v;
+    else if (k == "reward_manipulability") reward.manipulability = v;
+    else if (k == "reward_joint_limit") reward.joint_limit = v;
+    else if (k == "reward_limit_zone") reward.limit_zone_rad = v;
     else if (k == "op_model") c->op.model = v != 0.0 ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
     else if (k == "op_noise_frac") c->op.noise_frac = v;
     else if (k == "op_min_speed") c->op.min_speed = v;
@@ -68,7 +76,11 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "nullspace_within_limits") c->nullspace_within_limits = v != 0.0 ? 1 : 0;
     else if (k == "accel_limit") c->accel_limit_rad_s2 = v;
     else if (k == "limit_output_accel") c->limit_output_accel = v != 0.0 ? 1 : 0;
-    else if (k == "seed_offset") c->seed += static_cast<std::uint64_t>(v);
+    else if (k == "seed_offset") {
+      if (!(v >= 0.0 && v <= 1e15) || v != std::floor(v))
+        throw std::runtime_error("controller '" + s.label + "': seed_offset must be an integer in [0, 1e15]");
+      c->seed += static_cast<std::uint64_t>(v);
+    }
     else if (k == "budget_steps") continue;
     else if (k.rfind("ik_", 0) == 0)
       throw std::runtime_error("controller '" + s.label + "': '" + k + "' is an ik-target parameter");
