@@ -593,7 +593,8 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
   out->dof = N;  // pks_step zeroed the rest
   pks_budget_t b = {0, 0};
   if (budget != nullptr) b = *budget;
-  const pks_status_t st = in == nullptr ? PKS_ERR_NULL : check_input(x, *in, b);
+  const pks_status_t st =
+      in == nullptr ? static_cast<pks_status_t>(PKS_ERR_NULL) : check_input(x, *in, b);
   if (st != PKS_OK) {
     commanded_zero(x);
     out->status = st;
