@@ -425,7 +425,8 @@ typedef struct pks_budget_t {
  * PKS_ERR_NO_CLOCK, PKS_ERR_JOINT_OUT_OF_RANGE, PKS_ERR_TIME_BACKWARDS,
  * PKS_ERR_TWIST_FROM_FUTURE. A rejected cycle commands zero, and the controller remembers that
  * zero as its last output: the next cycle's stale ramp and acceleration limit start from it
- * (the search memory is kept).
+ * (the search memory is kept). Two exceptions change nothing: a NULL out (nothing to command)
+ * and PKS_ERR_REENTRANT (the outer call's output is what gets commanded).
  * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards;
  * PrediKCT: one tree of at most (Q U)^depth nodes) plus O(A) window alignment plus at most
  * budget->max_units units, each bounded. The deadline is checked before every unit, keeping

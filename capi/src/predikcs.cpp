@@ -584,12 +584,11 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
     if (out != nullptr) out->status = PKS_ERR_REENTRANT;
     return fail(c, PKS_ERR_REENTRANT);
   }
+  // Without an output nothing is written and nothing changes: the caller had no command from
+  // this call, so what it sent is not known here.
+  if (out == nullptr) return fail(c, PKS_ERR_NULL);
   // Any other refused cycle commands rest, and the core is told so: the next cycle's stale ramp
   // and acceleration box start from the zero that was sent.
-  if (out == nullptr) {
-    commanded_zero(x);
-    return fail(c, PKS_ERR_NULL);
-  }
   out->dof = N;  // pks_step zeroed the rest
   pks_budget_t b = {0, 0};
   if (budget != nullptr) b = *budget;

@@ -936,19 +936,6 @@ static void test_accel_limit_after_error(void** s) {
   in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
   out = step_ok(c, &in, 0);
   for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));
-  /* The same after a call refused for a NULL output (the caller has nothing to send). */
-  for (i = 0; i < 20; ++i) {
-    in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
-    out = step_ok(c, &in, 0);
-  }
-  vmax = 0.0;
-  for (j = 0; j < PKS_MAX_DOF; ++j) vmax = fmax(vmax, fabs(out.qdot_rad_s[j]));
-  assert_true(vmax > 2.0 * dv);
-  in.now_s = (now += 0.1);
-  assert_int_equal(pks_step(c, &in, NULL, NULL), PKS_ERR_NULL);
-  in = pks_input_at(kPksHomeQ, 0.3, now += 0.1);
-  out = step_ok(c, &in, 0);
-  for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));
 }
 
 static void test_goals_and_belief(void** s) {
