@@ -95,16 +95,9 @@ pks_tune::TuneOptions quick(const std::string& out, std::uint64_t seed) {
   o.train = {std::string(PKS_SOURCE_DIR) + "/scenarios/tune-train-a.scenario"};
   o.out = out;
   o.seed = seed;
-  o.quick = true;
+  pks_tune::set_quick(&o);  // what pks-tune --quick runs
   o.progress = false;
   o.jobs = 2;
-  o.rounds = 2;
-  o.participants = 1;
-  o.max_time_s = 8.0;
-  o.arms = 6;
-  o.rollouts = 4;
-  o.outcome_s = 2.0;
-  o.budget_steps = 300;
   o.date = "2026-01-01";
   return o;
 }

@@ -70,20 +70,7 @@ int main(int argc, char** argv) {
     usage();
     return 2;
   }
-  if (quick) {
-    // Seconds, not minutes: a short cut of each run, a small search budget, few arms.
-    opt.quick = true;
-    opt.rounds = 2;
-    opt.participants = 1;
-    opt.max_time_s = 8.0;
-    opt.decision_every = 10;
-    opt.arms = 6;
-    opt.rollouts = 4;
-    opt.outcome_s = 2.0;
-    opt.budget_steps = 300;
-    if (opt.heldout_participants < 0) opt.heldout_participants = 1;
-    opt.heldout_timeout_s = 10.0;
-  }
+  if (quick) pks_tune::set_quick(&opt);
   if (rounds > 0) opt.rounds = rounds;
   if (participants > 0) opt.participants = participants;
   if (!pks_study::make_dirs(opt.out)) {

@@ -54,6 +54,22 @@ struct TuneOptions {
   std::string date;                // ISO date for the file; empty: SOURCE_DATE_EPOCH or now
 };
 
+// --quick: seconds, not minutes (the tests' mode): a short cut of each run, a small search
+// budget, few arms, one participant, two rounds.
+inline void set_quick(TuneOptions* o) {
+  o->quick = true;
+  o->rounds = 2;
+  o->participants = 1;
+  o->max_time_s = 8.0;
+  o->decision_every = 10;
+  o->arms = 6;
+  o->rollouts = 4;
+  o->outcome_s = 2.0;
+  o->budget_steps = 300;
+  if (o->heldout_participants < 0) o->heldout_participants = 1;
+  o->heldout_timeout_s = 10.0;
+}
+
 // One fit's summary (a round, one limit zone).
 struct FitResult {
   double zone = 0.1;
