@@ -17,6 +17,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(PKS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PKS_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 option(PKS_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+# The rollout lanes (core/include/pks/lanes.hpp) are one AVX-512 register only when the compiler
+# may use the host's instructions. Turn off for a binary that must run on other x86 machines
+# (the results are the same bits either way; only the speed differs).
+option(PKS_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 
 # The shared facts (URDFs, recordings) live beside the repository, never inside it.
 get_filename_component(PKS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
@@ -28,6 +32,19 @@ endif()
 
 # Bit-identical results across builds and targets need no FMA contraction (see docs/design.md).
 set(PKS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wpedantic)
+# -Wpsabi only notes that a 64-byte vector passed by value would use another calling convention
+# with AVX-512 enabled; the lane helpers are inline and never cross an ABI boundary.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-Wno-psabi PKS_HAVE_WNO_PSABI)
+if(PKS_HAVE_WNO_PSABI)
+  list(APPEND PKS_WARNINGS -Wno-psabi)
+endif()
+if(PKS_NATIVE AND NOT CMAKE_CROSSCOMPILING)
+  check_cxx_compiler_flag(-march=native PKS_HAVE_MARCH_NATIVE)
+  if(PKS_HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 set(PKS_FP_FLAGS -ffp-contract=off -fno-math-errno)
 # Code in core/ and capi/ may not throw, use RTTI or allocate.
 set(PKS_FREESTANDING_FLAGS -fno-exceptions -fno-rtti)

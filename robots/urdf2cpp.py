@@ -493,6 +493,40 @@ def _function(signature, code, outputs, params):
     return '%s {\n%s\n}\n' % (signature, '\n'.join(lines))
 
 
+def _lanes_function(signature, code, outputs, params):
+    """The same body as _function(), on ::pks::lanes::V instead of double: every array is
+    [entry][kLanes] (entry i of lane l at [i * kLanes + l]), so each lane computes exactly the
+    scalar function's operations on its own values."""
+    scalar = _function(signature, code, outputs, params)
+    body = scalar[scalar.index('{\n') + 2:scalar.rindex('\n}')]
+    out = []
+    for line in body.split('\n'):
+        text = line.strip()
+        if text.startswith('double sn[kDof], cs[kDof];'):
+            out.append('  double sn[kDof * ::pks::lanes::kLanes], cs[kDof * ::pks::lanes::kLanes];')
+            continue
+        if text.startswith('::pks::math::sincos_n<kDof>(q, sn, cs);'):
+            out.append('  ::pks::math::sincos_n<kDof * ::pks::lanes::kLanes>(q, sn, cs);')
+            continue
+        text = re.sub(r'\b(sn|cs|q)\[(\d+)\]', r'::pks::lanes::load(\1 + \2 * ::pks::lanes::kLanes)', text)
+        m = re.match(r'const double (\w+) = (.*);$', text)
+        if m:
+            rhs = m.group(2)
+            if re.fullmatch(r'-?[0-9.e+-]+', rhs):
+                rhs = '::pks::lanes::splat(%s)' % rhs
+            out.append('  const ::pks::lanes::V %s = %s;' % (m.group(1), rhs))
+            continue
+        m = re.match(r'(pos|rot|J)\[(\d+)\] = (.*);$', text)
+        if m:
+            rhs = m.group(3)
+            if re.fullmatch(r'-?[0-9.e+-]+', rhs):
+                rhs = '::pks::lanes::splat(%s)' % rhs
+            out.append('  ::pks::lanes::store(%s + %s * ::pks::lanes::kLanes, %s);' % (m.group(1), m.group(2), rhs))
+            continue
+        out.append('  ' + text)
+    return '%s {\n%s\n}\n' % (signature, '\n'.join(out))
+
+
 _JOINT_TYPE_CXX = {
     'revolute': '::pks::JointType::kRevolute',
     'continuous': '::pks::JointType::kContinuous',
@@ -527,7 +561,11 @@ def generate(urdf_path, root, tip, name, source_label):
               'constexpr int kDof = %d;\n\n' % dof +
               'void fk(const double* q, double* pos, double* rot);\n'
               'void jacobian(const double* q, double* J);\n'
-              'void fk_jacobian(const double* q, double* pos, double* rot, double* J);\n\n'
+              'void fk_jacobian(const double* q, double* pos, double* rot, double* J);\n'
+              '// fk_jacobian for kLanes joint vectors at once (pks/lanes.hpp): q[kDof][kLanes],\n'
+              '// pos[3][kLanes], rot[9][kLanes], J[6 * kDof][kLanes]; lane l is fk_jacobian of lane l\n'
+              '// bit for bit.\n'
+              'void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J);\n\n'
               'extern const ::pks::RobotModel kModel;\n\n' +
               ns_close)
 
@@ -536,7 +574,7 @@ def generate(urdf_path, root, tip, name, source_label):
     jac_out = [('J[%d]' % (6 * j + r), jac[j][r]) for j in range(dof) for r in range(6)]
 
     src = [first,
-           '#include "pks_robots/%s.hpp"\n\n#include <limits>\n\n#include "pks/math.hpp"\n\n' % name,
+           '#include "pks_robots/%s.hpp"\n\n#include <limits>\n\n#include "pks/lanes.hpp"\n#include "pks/math.hpp"\n\n' % name,
            ns_open, '\nnamespace {\n\n',
            'constexpr double kInf = std::numeric_limits<double>::infinity();\n\n',
            'constexpr const char* kJointNames[kDof] = {\n',
@@ -552,11 +590,13 @@ def generate(urdf_path, root, tip, name, source_label):
            _function('void jacobian(const double* q, double* J)', code, jac_out, ['q', 'J']), '\n',
            _function('void fk_jacobian(const double* q, double* pos, double* rot, double* J)', code,
                      pose_out + jac_out, ['q', 'pos', 'rot', 'J']), '\n',
+           _lanes_function('void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J)',
+                           code, pose_out + jac_out, ['q', 'pos', 'rot', 'J']), '\n',
            # constexpr: constant-initialised, so the model is plain read-only data (flash).
            'constexpr ::pks::RobotModel kModel = {\n'
            '    %s,\n    %s,\n    %s,\n    %s,\n'
            '    kDof,\n    kJointNames,\n    kJointTypes,\n    kLower,\n    kUpper,\n    kVelocity,\n'
-           '    &fk,\n    &jacobian,\n    &fk_jacobian,\n};\n\n'
+           '    &fk,\n    &jacobian,\n    &fk_jacobian,\n    &fk_jacobian_lanes,\n};\n\n'
            % (_c_string(name), _c_string(source_label), _c_string(root), _c_string(tip)),
            ns_close]
     return header, ''.join(src)

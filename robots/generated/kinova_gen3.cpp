@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "pks/lanes.hpp"
 #include "pks/math.hpp"
 
 namespace pks {
@@ -538,6 +539,204 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   J[41] = r6_22;
 }
 
+void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
+  double sn[kDof * ::pks::lanes::kLanes], cs[kDof * ::pks::lanes::kLanes];
+  ::pks::math::sincos_n<kDof * ::pks::lanes::kLanes>(q, sn, cs);
+  const ::pks::lanes::V s0 = ::pks::lanes::load(sn + 0 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c0 = ::pks::lanes::load(cs + 0 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g0_10 = -0.9999999999730151 * s0;
+  const ::pks::lanes::V g0_11 = -0.9999999999730151 * c0;
+  const ::pks::lanes::V g0_20 = -7.346410206643587e-06 * s0;
+  const ::pks::lanes::V g0_21 = -7.346410206643587e-06 * c0;
+  const ::pks::lanes::V r1_01 = 3.673205103346574e-06 * s0;
+  const ::pks::lanes::V r1_02 = 0.9999999999932537 * s0;
+  const ::pks::lanes::V r1_11 = -3.673205103346574e-06 * g0_11 + 7.346410206594026e-06;
+  const ::pks::lanes::V r1_12 = -0.9999999999932537 * g0_11 - 2.6984871462320583e-11;
+  const ::pks::lanes::V r1_21 = -3.673205103346574e-06 * g0_21 - 0.9999999999662689;
+  const ::pks::lanes::V r1_22 = -0.9999999999932537 * g0_21 + 3.673205103247453e-06;
+  const ::pks::lanes::V p1_0 = -0.005375 * s0;
+  const ::pks::lanes::V p1_1 = 0.005375 * g0_11 - 9.431321423289037e-07;
+  const ::pks::lanes::V p1_2 = 0.005375 * g0_21 + 0.28480999999653567;
+  const ::pks::lanes::V s1 = ::pks::lanes::load(sn + 1 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c1 = ::pks::lanes::load(cs + 1 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g1_00 = c0 * c1 + r1_01 * s1;
+  const ::pks::lanes::V g1_01 = -c0 * s1 + r1_01 * c1;
+  const ::pks::lanes::V g1_10 = g0_10 * c1 + r1_11 * s1;
+  const ::pks::lanes::V g1_11 = -g0_10 * s1 + r1_11 * c1;
+  const ::pks::lanes::V g1_20 = g0_20 * c1 + r1_21 * s1;
+  const ::pks::lanes::V g1_21 = -g0_20 * s1 + r1_21 * c1;
+  const ::pks::lanes::V r2_01 = -3.673205103346574e-06 * g1_01 - 0.9999999999932537 * r1_02;
+  const ::pks::lanes::V r2_02 = 0.9999999999932537 * g1_01 - 3.673205103346574e-06 * r1_02;
+  const ::pks::lanes::V r2_11 = -3.673205103346574e-06 * g1_11 - 0.9999999999932537 * r1_12;
+  const ::pks::lanes::V r2_12 = 0.9999999999932537 * g1_11 - 3.673205103346574e-06 * r1_12;
+  const ::pks::lanes::V r2_21 = -3.673205103346574e-06 * g1_21 - 0.9999999999932537 * r1_22;
+  const ::pks::lanes::V r2_22 = 0.9999999999932537 * g1_21 - 3.673205103346574e-06 * r1_22;
+  const ::pks::lanes::V p2_0 = p1_0 - 0.21038 * g1_01 - 0.006375 * r1_02;
+  const ::pks::lanes::V p2_1 = p1_1 - 0.21038 * g1_11 - 0.006375 * r1_12;
+  const ::pks::lanes::V p2_2 = p1_2 - 0.21038 * g1_21 - 0.006375 * r1_22;
+  const ::pks::lanes::V s2 = ::pks::lanes::load(sn + 2 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c2 = ::pks::lanes::load(cs + 2 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g2_00 = g1_00 * c2 + r2_01 * s2;
+  const ::pks::lanes::V g2_01 = -g1_00 * s2 + r2_01 * c2;
+  const ::pks::lanes::V g2_10 = g1_10 * c2 + r2_11 * s2;
+  const ::pks::lanes::V g2_11 = -g1_10 * s2 + r2_11 * c2;
+  const ::pks::lanes::V g2_20 = g1_20 * c2 + r2_21 * s2;
+  const ::pks::lanes::V g2_21 = -g1_20 * s2 + r2_21 * c2;
+  const ::pks::lanes::V r3_01 = -3.673205103346574e-06 * g2_01 + 0.9999999999932537 * r2_02;
+  const ::pks::lanes::V r3_02 = -0.9999999999932537 * g2_01 - 3.673205103346574e-06 * r2_02;
+  const ::pks::lanes::V r3_11 = -3.673205103346574e-06 * g2_11 + 0.9999999999932537 * r2_12;
+  const ::pks::lanes::V r3_12 = -0.9999999999932537 * g2_11 - 3.673205103346574e-06 * r2_12;
+  const ::pks::lanes::V r3_21 = -3.673205103346574e-06 * g2_21 + 0.9999999999932537 * r2_22;
+  const ::pks::lanes::V r3_22 = -0.9999999999932537 * g2_21 - 3.673205103346574e-06 * r2_22;
+  const ::pks::lanes::V p3_0 = p2_0 + 0.006375 * g2_01 - 0.21038 * r2_02;
+  const ::pks::lanes::V p3_1 = p2_1 + 0.006375 * g2_11 - 0.21038 * r2_12;
+  const ::pks::lanes::V p3_2 = p2_2 + 0.006375 * g2_21 - 0.21038 * r2_22;
+  const ::pks::lanes::V s3 = ::pks::lanes::load(sn + 3 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c3 = ::pks::lanes::load(cs + 3 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g3_00 = g2_00 * c3 + r3_01 * s3;
+  const ::pks::lanes::V g3_01 = -g2_00 * s3 + r3_01 * c3;
+  const ::pks::lanes::V g3_10 = g2_10 * c3 + r3_11 * s3;
+  const ::pks::lanes::V g3_11 = -g2_10 * s3 + r3_11 * c3;
+  const ::pks::lanes::V g3_20 = g2_20 * c3 + r3_21 * s3;
+  const ::pks::lanes::V g3_21 = -g2_20 * s3 + r3_21 * c3;
+  const ::pks::lanes::V r4_01 = -3.673205103346574e-06 * g3_01 - 0.9999999999932537 * r3_02;
+  const ::pks::lanes::V r4_02 = 0.9999999999932537 * g3_01 - 3.673205103346574e-06 * r3_02;
+  const ::pks::lanes::V r4_11 = -3.673205103346574e-06 * g3_11 - 0.9999999999932537 * r3_12;
+  const ::pks::lanes::V r4_12 = 0.9999999999932537 * g3_11 - 3.673205103346574e-06 * r3_12;
+  const ::pks::lanes::V r4_21 = -3.673205103346574e-06 * g3_21 - 0.9999999999932537 * r3_22;
+  const ::pks::lanes::V r4_22 = 0.9999999999932537 * g3_21 - 3.673205103346574e-06 * r3_22;
+  const ::pks::lanes::V p4_0 = p3_0 - 0.20843 * g3_01 - 0.006375 * r3_02;
+  const ::pks::lanes::V p4_1 = p3_1 - 0.20843 * g3_11 - 0.006375 * r3_12;
+  const ::pks::lanes::V p4_2 = p3_2 - 0.20843 * g3_21 - 0.006375 * r3_22;
+  const ::pks::lanes::V s4 = ::pks::lanes::load(sn + 4 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c4 = ::pks::lanes::load(cs + 4 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g4_00 = g3_00 * c4 + r4_01 * s4;
+  const ::pks::lanes::V g4_01 = -g3_00 * s4 + r4_01 * c4;
+  const ::pks::lanes::V g4_10 = g3_10 * c4 + r4_11 * s4;
+  const ::pks::lanes::V g4_11 = -g3_10 * s4 + r4_11 * c4;
+  const ::pks::lanes::V g4_20 = g3_20 * c4 + r4_21 * s4;
+  const ::pks::lanes::V g4_21 = -g3_20 * s4 + r4_21 * c4;
+  const ::pks::lanes::V r5_00 = g4_00 - 8.2157e-15 * g4_01;
+  const ::pks::lanes::V r5_01 = -3.673205103346574e-06 * g4_01 + 0.9999999999932537 * r4_02;
+  const ::pks::lanes::V r5_02 = -8.215699999944574e-15 * g4_00 - 0.9999999999932537 * g4_01 - 3.673205103346574e-06 * r4_02;
+  const ::pks::lanes::V r5_10 = g4_10 - 8.2157e-15 * g4_11;
+  const ::pks::lanes::V r5_11 = -3.673205103346574e-06 * g4_11 + 0.9999999999932537 * r4_12;
+  const ::pks::lanes::V r5_12 = -8.215699999944574e-15 * g4_10 - 0.9999999999932537 * g4_11 - 3.673205103346574e-06 * r4_12;
+  const ::pks::lanes::V r5_20 = g4_20 - 8.2157e-15 * g4_21;
+  const ::pks::lanes::V r5_21 = -3.673205103346574e-06 * g4_21 + 0.9999999999932537 * r4_22;
+  const ::pks::lanes::V r5_22 = -8.215699999944574e-15 * g4_20 - 0.9999999999932537 * g4_21 - 3.673205103346574e-06 * r4_22;
+  const ::pks::lanes::V p5_0 = p4_0 + 0.00017505 * g4_01 - 0.10593 * r4_02;
+  const ::pks::lanes::V p5_1 = p4_1 + 0.00017505 * g4_11 - 0.10593 * r4_12;
+  const ::pks::lanes::V p5_2 = p4_2 + 0.00017505 * g4_21 - 0.10593 * r4_22;
+  const ::pks::lanes::V s5 = ::pks::lanes::load(sn + 5 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c5 = ::pks::lanes::load(cs + 5 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g5_00 = r5_00 * c5 + r5_01 * s5;
+  const ::pks::lanes::V g5_01 = -r5_00 * s5 + r5_01 * c5;
+  const ::pks::lanes::V g5_10 = r5_10 * c5 + r5_11 * s5;
+  const ::pks::lanes::V g5_11 = -r5_10 * s5 + r5_11 * c5;
+  const ::pks::lanes::V g5_20 = r5_20 * c5 + r5_21 * s5;
+  const ::pks::lanes::V g5_21 = -r5_20 * s5 + r5_21 * c5;
+  const ::pks::lanes::V r6_01 = -3.673205103346574e-06 * g5_01 - 0.9999999999932537 * r5_02;
+  const ::pks::lanes::V r6_02 = 0.9999999999932537 * g5_01 - 3.673205103346574e-06 * r5_02;
+  const ::pks::lanes::V r6_11 = -3.673205103346574e-06 * g5_11 - 0.9999999999932537 * r5_12;
+  const ::pks::lanes::V r6_12 = 0.9999999999932537 * g5_11 - 3.673205103346574e-06 * r5_12;
+  const ::pks::lanes::V r6_21 = -3.673205103346574e-06 * g5_21 - 0.9999999999932537 * r5_22;
+  const ::pks::lanes::V r6_22 = 0.9999999999932537 * g5_21 - 3.673205103346574e-06 * r5_22;
+  const ::pks::lanes::V p6_0 = p5_0 - 0.10593 * g5_01 - 0.00017505 * r5_02;
+  const ::pks::lanes::V p6_1 = p5_1 - 0.10593 * g5_11 - 0.00017505 * r5_12;
+  const ::pks::lanes::V p6_2 = p5_2 - 0.10593 * g5_21 - 0.00017505 * r5_22;
+  const ::pks::lanes::V s6 = ::pks::lanes::load(sn + 6 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V c6 = ::pks::lanes::load(cs + 6 * ::pks::lanes::kLanes);
+  const ::pks::lanes::V g6_00 = g5_00 * c6 + r6_01 * s6;
+  const ::pks::lanes::V g6_01 = -g5_00 * s6 + r6_01 * c6;
+  const ::pks::lanes::V g6_10 = g5_10 * c6 + r6_11 * s6;
+  const ::pks::lanes::V g6_11 = -g5_10 * s6 + r6_11 * c6;
+  const ::pks::lanes::V g6_20 = g5_20 * c6 + r6_21 * s6;
+  const ::pks::lanes::V g6_21 = -g5_20 * s6 + r6_21 * c6;
+  const ::pks::lanes::V rt_01 = -g6_01 + 3.2310891488651735e-15 * r6_02;
+  const ::pks::lanes::V rt_02 = -3.2310891488651735e-15 * g6_01 - r6_02;
+  const ::pks::lanes::V rt_11 = -g6_11 + 3.2310891488651735e-15 * r6_12;
+  const ::pks::lanes::V rt_12 = -3.2310891488651735e-15 * g6_11 - r6_12;
+  const ::pks::lanes::V rt_21 = -g6_21 + 3.2310891488651735e-15 * r6_22;
+  const ::pks::lanes::V rt_22 = -3.2310891488651735e-15 * g6_21 - r6_22;
+  const ::pks::lanes::V pt_0 = p6_0 - 0.0615250000000001 * r6_02;
+  const ::pks::lanes::V pt_1 = p6_1 - 0.0615250000000001 * r6_12;
+  const ::pks::lanes::V pt_2 = p6_2 - 0.0615250000000001 * r6_22;
+  const ::pks::lanes::V d0_2 = pt_2 - 0.15643;
+  const ::pks::lanes::V d1_0 = pt_0 - p1_0;
+  const ::pks::lanes::V d1_1 = pt_1 - p1_1;
+  const ::pks::lanes::V d1_2 = pt_2 - p1_2;
+  const ::pks::lanes::V d2_0 = pt_0 - p2_0;
+  const ::pks::lanes::V d2_1 = pt_1 - p2_1;
+  const ::pks::lanes::V d2_2 = pt_2 - p2_2;
+  const ::pks::lanes::V d3_0 = pt_0 - p3_0;
+  const ::pks::lanes::V d3_1 = pt_1 - p3_1;
+  const ::pks::lanes::V d3_2 = pt_2 - p3_2;
+  const ::pks::lanes::V d4_0 = pt_0 - p4_0;
+  const ::pks::lanes::V d4_1 = pt_1 - p4_1;
+  const ::pks::lanes::V d4_2 = pt_2 - p4_2;
+  const ::pks::lanes::V d5_0 = pt_0 - p5_0;
+  const ::pks::lanes::V d5_1 = pt_1 - p5_1;
+  const ::pks::lanes::V d5_2 = pt_2 - p5_2;
+  const ::pks::lanes::V d6_0 = pt_0 - p6_0;
+  const ::pks::lanes::V d6_1 = pt_1 - p6_1;
+  const ::pks::lanes::V d6_2 = pt_2 - p6_2;
+  ::pks::lanes::store(pos + 0 * ::pks::lanes::kLanes, pt_0);
+  ::pks::lanes::store(pos + 1 * ::pks::lanes::kLanes, pt_1);
+  ::pks::lanes::store(pos + 2 * ::pks::lanes::kLanes, pt_2);
+  ::pks::lanes::store(rot + 0 * ::pks::lanes::kLanes, g6_00);
+  ::pks::lanes::store(rot + 1 * ::pks::lanes::kLanes, g6_10);
+  ::pks::lanes::store(rot + 2 * ::pks::lanes::kLanes, g6_20);
+  ::pks::lanes::store(rot + 3 * ::pks::lanes::kLanes, rt_01);
+  ::pks::lanes::store(rot + 4 * ::pks::lanes::kLanes, rt_11);
+  ::pks::lanes::store(rot + 5 * ::pks::lanes::kLanes, rt_21);
+  ::pks::lanes::store(rot + 6 * ::pks::lanes::kLanes, rt_02);
+  ::pks::lanes::store(rot + 7 * ::pks::lanes::kLanes, rt_12);
+  ::pks::lanes::store(rot + 8 * ::pks::lanes::kLanes, rt_22);
+  ::pks::lanes::store(J + 0 * ::pks::lanes::kLanes, 7.346410206643587e-06 * d0_2 + 0.9999999999730151 * pt_1);
+  ::pks::lanes::store(J + 1 * ::pks::lanes::kLanes, -0.9999999999730151 * pt_0);
+  ::pks::lanes::store(J + 2 * ::pks::lanes::kLanes, -7.346410206643587e-06 * pt_0);
+  ::pks::lanes::store(J + 3 * ::pks::lanes::kLanes, ::pks::lanes::splat(0.0));
+  ::pks::lanes::store(J + 4 * ::pks::lanes::kLanes, ::pks::lanes::splat(7.346410206643587e-06));
+  ::pks::lanes::store(J + 5 * ::pks::lanes::kLanes, ::pks::lanes::splat(-0.9999999999730151));
+  ::pks::lanes::store(J + 6 * ::pks::lanes::kLanes, r1_12 * d1_2 - r1_22 * d1_1);
+  ::pks::lanes::store(J + 7 * ::pks::lanes::kLanes, r1_22 * d1_0 - r1_02 * d1_2);
+  ::pks::lanes::store(J + 8 * ::pks::lanes::kLanes, r1_02 * d1_1 - r1_12 * d1_0);
+  ::pks::lanes::store(J + 9 * ::pks::lanes::kLanes, r1_02);
+  ::pks::lanes::store(J + 10 * ::pks::lanes::kLanes, r1_12);
+  ::pks::lanes::store(J + 11 * ::pks::lanes::kLanes, r1_22);
+  ::pks::lanes::store(J + 12 * ::pks::lanes::kLanes, r2_12 * d2_2 - r2_22 * d2_1);
+  ::pks::lanes::store(J + 13 * ::pks::lanes::kLanes, r2_22 * d2_0 - r2_02 * d2_2);
+  ::pks::lanes::store(J + 14 * ::pks::lanes::kLanes, r2_02 * d2_1 - r2_12 * d2_0);
+  ::pks::lanes::store(J + 15 * ::pks::lanes::kLanes, r2_02);
+  ::pks::lanes::store(J + 16 * ::pks::lanes::kLanes, r2_12);
+  ::pks::lanes::store(J + 17 * ::pks::lanes::kLanes, r2_22);
+  ::pks::lanes::store(J + 18 * ::pks::lanes::kLanes, r3_12 * d3_2 - r3_22 * d3_1);
+  ::pks::lanes::store(J + 19 * ::pks::lanes::kLanes, r3_22 * d3_0 - r3_02 * d3_2);
+  ::pks::lanes::store(J + 20 * ::pks::lanes::kLanes, r3_02 * d3_1 - r3_12 * d3_0);
+  ::pks::lanes::store(J + 21 * ::pks::lanes::kLanes, r3_02);
+  ::pks::lanes::store(J + 22 * ::pks::lanes::kLanes, r3_12);
+  ::pks::lanes::store(J + 23 * ::pks::lanes::kLanes, r3_22);
+  ::pks::lanes::store(J + 24 * ::pks::lanes::kLanes, r4_12 * d4_2 - r4_22 * d4_1);
+  ::pks::lanes::store(J + 25 * ::pks::lanes::kLanes, r4_22 * d4_0 - r4_02 * d4_2);
+  ::pks::lanes::store(J + 26 * ::pks::lanes::kLanes, r4_02 * d4_1 - r4_12 * d4_0);
+  ::pks::lanes::store(J + 27 * ::pks::lanes::kLanes, r4_02);
+  ::pks::lanes::store(J + 28 * ::pks::lanes::kLanes, r4_12);
+  ::pks::lanes::store(J + 29 * ::pks::lanes::kLanes, r4_22);
+  ::pks::lanes::store(J + 30 * ::pks::lanes::kLanes, r5_12 * d5_2 - r5_22 * d5_1);
+  ::pks::lanes::store(J + 31 * ::pks::lanes::kLanes, r5_22 * d5_0 - r5_02 * d5_2);
+  ::pks::lanes::store(J + 32 * ::pks::lanes::kLanes, r5_02 * d5_1 - r5_12 * d5_0);
+  ::pks::lanes::store(J + 33 * ::pks::lanes::kLanes, r5_02);
+  ::pks::lanes::store(J + 34 * ::pks::lanes::kLanes, r5_12);
+  ::pks::lanes::store(J + 35 * ::pks::lanes::kLanes, r5_22);
+  ::pks::lanes::store(J + 36 * ::pks::lanes::kLanes, r6_12 * d6_2 - r6_22 * d6_1);
+  ::pks::lanes::store(J + 37 * ::pks::lanes::kLanes, r6_22 * d6_0 - r6_02 * d6_2);
+  ::pks::lanes::store(J + 38 * ::pks::lanes::kLanes, r6_02 * d6_1 - r6_12 * d6_0);
+  ::pks::lanes::store(J + 39 * ::pks::lanes::kLanes, r6_02);
+  ::pks::lanes::store(J + 40 * ::pks::lanes::kLanes, r6_12);
+  ::pks::lanes::store(J + 41 * ::pks::lanes::kLanes, r6_22);
+}
+
 constexpr ::pks::RobotModel kModel = {
     "kinova_gen3",
     "shared/robots/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf",
@@ -552,6 +751,7 @@ constexpr ::pks::RobotModel kModel = {
     &fk,
     &jacobian,
     &fk_jacobian,
+    &fk_jacobian_lanes,
 };
 
 }  // namespace kinova_gen3

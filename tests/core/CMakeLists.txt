@@ -23,4 +23,6 @@ pks_add_test(NAME test_controllers SOURCES test_controllers.cpp LIBS pks_core pk
 pks_add_test(NAME test_no_malloc SOURCES test_no_malloc.cpp ../common/alloc_guard.c
              LIBS pks_core pks_robots LABELS no-asan)
 # PrediKCT's shared-work tree against the straightforward reference build, bit for bit.
+# The PrediKCS rollout lanes against the one-rollout-at-a-time search, bit for bit.
+pks_add_test(NAME test_lanes SOURCES test_lanes.cpp LIBS pks_core pks_robots TIMEOUT 900)
 pks_add_test(NAME test_predikct SOURCES test_predikct.cpp LIBS pks_core pks_robots TIMEOUT 900)

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <random>
 
+#include "pks/lanes.hpp"
 #include "pks_robots/fetch_gripper.hpp"
 #include "pks_robots/fetch_wrist.hpp"
 #include "pks_robots/kinova_gen3.hpp"
@@ -232,6 +233,42 @@ void test_fk_jacobian_matches_separate_calls(void** state) {
   }
 }
 
+// fk_jacobian_lanes computes kLanes joint vectors side by side; each lane must be fk_jacobian
+// of its own q bit for bit (the PrediKCS rollout lanes rely on it: docs/design.md). Angles
+// include the far range where sincos takes the libm fallback.
+void test_fk_jacobian_lanes_bit_identical(void** state) {
+  (void)state;
+  constexpr int W = pks::lanes::kLanes;
+  std::mt19937_64 rng(kSeed + 7);
+  std::printf("seed %u\n", kSeed + 7);
+  for (const pks::RobotModel* m : kEveryModel) {
+    assert_non_null(m->fk_jacobian_lanes);
+    long mismatches = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      double q[kMaxDof][W], ql[kMaxDof * W], pl[3 * W], rl[9 * W], Jl[6 * kMaxDof * W];
+      for (int l = 0; l < W; ++l) {
+        double one[kMaxDof];
+        random_q(*m, rng, one);
+        if (trial % 50 == 0 && l == 3) one[0] = 5e5;  // beyond the polynomial's range
+        for (int j = 0; j < m->dof; ++j) q[j][l] = one[j];
+      }
+      for (int j = 0; j < m->dof; ++j)
+        for (int l = 0; l < W; ++l) ql[j * W + l] = q[j][l];
+      m->fk_jacobian_lanes(ql, pl, rl, Jl);
+      for (int l = 0; l < W; ++l) {
+        double one[kMaxDof], p[3], r[9], J[6 * kMaxDof];
+        for (int j = 0; j < m->dof; ++j) one[j] = q[j][l];
+        m->fk_jacobian(one, p, r, J);
+        for (int i = 0; i < 3; ++i) mismatches += std::memcmp(&p[i], &pl[i * W + l], 8) != 0;
+        for (int i = 0; i < 9; ++i) mismatches += std::memcmp(&r[i], &rl[i * W + l], 8) != 0;
+        for (int i = 0; i < 6 * m->dof; ++i) mismatches += std::memcmp(&J[i], &Jl[i * W + l], 8) != 0;
+      }
+    }
+    std::printf("%s: fk_jacobian_lanes vs fk_jacobian: %ld differing values\n", m->name, mismatches);
+    assert_int_equal(mismatches, 0);
+  }
+}
+
 // w from dR/dq R^T = [w]x, with dR from central differences.
 void test_jacobian_matches_finite_differences(void** state) {
   (void)state;
@@ -306,7 +343,8 @@ void test_registry(void** state) {
   assert_null(pks::robots::find("mixed_fixture"));
   for (int i = 0; i < pks::robots::kCount; ++i) {
     const pks::RobotModel* m = pks::robots::kAll[i];
-    assert_true(m->fk != nullptr && m->jacobian != nullptr && m->fk_jacobian != nullptr);
+    assert_true(m->fk != nullptr && m->jacobian != nullptr && m->fk_jacobian != nullptr &&
+                m->fk_jacobian_lanes != nullptr);
     assert_true(m->dof >= 1 && m->dof <= kMaxDof);
   }
 }
@@ -322,6 +360,7 @@ int main(void) {
       cmocka_unit_test(test_mixed_fixture_metadata),
       cmocka_unit_test(test_mixed_fixture_against_reference),
       cmocka_unit_test(test_fk_jacobian_matches_separate_calls),
+      cmocka_unit_test(test_fk_jacobian_lanes_bit_identical),
       cmocka_unit_test(test_jacobian_matches_finite_differences),
       cmocka_unit_test(test_registry),
   };

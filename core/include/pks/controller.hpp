@@ -140,6 +140,7 @@ class Controller {
   const Chain<N>& chain() const { return chain_; }
   const Params& params() const { return p_; }
   const PrediKCS<Profile>& predikcs() const { return kcs_; }
+  PrediKCS<Profile>& predikcs() { return kcs_; }
   const PrediKCT<Profile>& predikct() const { return kct_; }
   Rng& rng() { return rng_; }
 
@@ -188,6 +189,7 @@ class Controller {
     out->qdot = qdot;
 
     if (p_.algorithm == Algorithm::kPrediKCS) {
+      kcs_.settle(&rng_);  // a batch of rollout lanes ends with the cycle
       kcs_.begin_cycle(in.now_s, in.q, in.v, &op_);
       out->search_units = run_search(budget);
     }
@@ -207,6 +209,7 @@ class Controller {
 
   // Forgets the search window, the tree's memory and the commands (not goals, not parameters).
   void reset() {
+    kcs_.settle(&rng_);
     kcs_.reset();
     kct_.reset();
     op_.reset_commands();

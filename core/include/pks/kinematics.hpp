@@ -8,6 +8,7 @@
 #include <cmath>
 #include <Eigen/Geometry>
 
+#include "pks/math.hpp"
 #include "pks/robot_model.hpp"
 
 namespace pks {
@@ -20,10 +21,6 @@ using Quat = Eigen::Quaternion<double>;
 template <int N> using VecN = Eigen::Matrix<double, N, 1>;
 template <int N> using Jacobian = Eigen::Matrix<double, 6, N>;
 template <int N> using JacobianPinv = Eigen::Matrix<double, N, 6>;
-
-// Pi and 2 pi as the core uses them (no M_PI: that is POSIX, not C++).
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 6.28318530717958647692;
 
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
 // A = J J^T + lambda^2 I (as L D L^T, lower triangle only), without forming J^+ unless asked:

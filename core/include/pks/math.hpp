@@ -16,6 +16,11 @@
 #include <cstring>
 
 namespace pks {
+
+// Pi and 2 pi as the core uses them (no M_PI: that is POSIX, not C++).
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 6.28318530717958647692;
+
 namespace math {
 
 namespace detail {

@@ -73,6 +73,10 @@ class OperatorModel {
   }
 
   double last_speed() const { return last_speed_; }
+  // What sample_command() uses for the goal model: the noise fraction and the speed commands
+  // are scaled to (the rollout lanes of PrediKCS compute the same command side by side).
+  double noise_frac() const { return noise_frac_; }
+  double command_speed() const { return last_speed_ > min_speed_ ? last_speed_ : min_speed_; }
   const Vec6& last_twist() const { return last_twist_; }
 
   // Draws the goal a rollout will follow (inverse transform sampling of eq. 20). Returns -1 when
@@ -99,7 +103,7 @@ class OperatorModel {
       for (int i = 0; i < 6; ++i)  // bound: 6 components
         u(i) = ustar(i) + noise_frac_ * std::fabs(ustar(i)) * rng->normal();
       const double n = u.norm();
-      const double speed = last_speed_ > min_speed_ ? last_speed_ : min_speed_;
+      const double speed = command_speed();
       if (n > 0.0) u *= speed / n;
       return u;
     }

@@ -19,6 +19,7 @@ struct ProfileDesktop {
   static constexpr int kMaxTreeDepth = 4;   // PrediKCT motion-candidate layers
   static constexpr int kMaxBranchQ = 3;     // PrediKCT |Q|
   static constexpr int kMaxBranchU = 2;     // PrediKCT |U|
+  static constexpr bool kRolloutLanes = true;  // rollouts in lockstep lanes (pks/rollout_lanes.hpp)
   static constexpr const char* kName = "desktop";
 };
 
@@ -32,6 +33,7 @@ struct ProfileMcu {
   static constexpr int kMaxTreeDepth = 3;
   static constexpr int kMaxBranchQ = 3;
   static constexpr int kMaxBranchU = 2;
+  static constexpr bool kRolloutLanes = false;  // one rollout at a time: less RAM and stack
   static constexpr const char* kName = "mcu";
 };
 

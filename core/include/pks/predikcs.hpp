@@ -10,9 +10,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "pks/chain.hpp"
 #include "pks/operator_model.hpp"
+#include "pks/rollout_lanes.hpp"
 
 namespace pks {
 
@@ -24,6 +26,8 @@ struct SearchStats {
   std::uint64_t arms_expired = 0;    // arms older than tau
   std::uint64_t reevaluations = 0;   // arms re-scored at a newer state
   std::uint64_t voo_uniform = 0, voo_gaussian = 0, voo_cell_misses = 0;
+  std::uint64_t lane_batches = 0;  // batches of rollouts computed in lanes (rollout_lanes.hpp)
+  std::uint64_t lane_settles = 0;  // batches ended early by a new cycle or a reset
 };
 
 namespace predikcs_detail {
@@ -97,6 +101,7 @@ class PrediKCS {
     count_ = 0;
     for (int i = 0; i < Profile::kMaxArms; ++i) set_alive(i, false);  // bound: kMaxArms
     work_.active = false;
+    batch_.active = false;
     draw_.active = false;
     has_best_ = false;
     best_slot_ = -1;
@@ -104,6 +109,30 @@ class PrediKCS {
     pending_reeval_ = false;
     reeval_cursor_ = 0;
     cycle_ = 0;
+  }
+
+  // Ends a batch of rollout lanes early (call before begin_cycle() and reset()): the search then
+  // continues exactly where the one-rollout-at-a-time search would be. The rng goes back to
+  // the draws the rollouts so far have consumed, and a rollout in progress continues in scalar
+  // code from its lane's state. Later rollouts of the arm are computed afresh, with the next
+  // cycle's operator model, as the scalar search computes them. Cost: one Chain::evaluate and at
+  // most 1 + 6 kMaxSteps rng draws.
+  void settle(Rng* rng) {
+    if (!batch_.active) return;
+    const bool mine = work_.active && in_lanes(work_.rollout);
+    batch_.active = false;
+    ++stats_.lane_settles;
+    if (!mine) return;
+    const int l = work_.rollout - batch_.r0;
+    *rng = batch_.start[l];
+    // Rollout r's draws so far: none before its first step, then its goal and 6 per step.
+    const int draws = work_.step == 0 ? 0 : 1 + 6 * work_.step;
+    for (int i = 0; i < draws; ++i) rng->next_u64();  // bound: 1 + 6 kMaxSteps
+    if (work_.step == 0) return;
+    lanes_state(work_.step, l, &work_.q, &work_.v);
+    work_.goal = arms_[work_.slot].r[work_.rollout].goal;
+    work_.cur = 0;
+    chain_->evaluate(work_.q, p_.damping_max, p_.damping_manip_threshold, &work_.ev[0]);
   }
 
   // A new control cycle: the actual state the window is aligned to. Evicts arms older than tau
@@ -501,8 +530,16 @@ class PrediKCS {
     chain_->evaluate(q_now_, p_.damping_max, p_.damping_manip_threshold, &work_.ev0);
   }
 
-  // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need.
+  // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need. With
+  // rollout lanes, the first step of a rollout computes it and the next kLanes - 1 rollouts
+  // whole, side by side (one unit); their steps are then units that only count.
   void rollout_step(Rng* rng) {
+    if (work_.step == 0 && !in_lanes(work_.rollout) && lanes_usable()) run_lanes(rng);
+    if (in_lanes(work_.rollout)) {
+      finish_step();
+      if (!in_lanes(work_.rollout)) batch_.active = false;
+      return;
+    }
     Arm& a = arms_[work_.slot];
     Rollout& ro = a.r[work_.rollout];
     if (work_.step == 0) {
@@ -518,11 +555,17 @@ class PrediKCS {
     const ChainEval<N>& cur = work_.ev[work_.cur];
     ChainEval<N>& next = work_.ev[1 - work_.cur];
     step_once(a.target, cur, work_.goal, rng, &work_.q, &work_.v, &next, &ro.reward[work_.step]);
+    if (work_.step + 1 < sz_.align_states)
+      for (int j = 0; j < N; ++j) ro.q[work_.step + 1][j] = static_cast<float>(work_.q(j));  // bound: N
+    work_.cur = 1 - work_.cur;
+    finish_step();
+  }
+
+  // Counts one rollout step of the arm in progress; completes the rollout and the arm.
+  void finish_step() {
+    Arm& a = arms_[work_.slot];
     ++stats_.rollout_steps;
     ++work_.step;
-    if (work_.step < sz_.align_states)
-      for (int j = 0; j < N; ++j) ro.q[work_.step][j] = static_cast<float>(work_.q(j));  // bound: N
-    work_.cur = 1 - work_.cur;
     if (work_.step < sz_.steps) return;
     // Rollout done.
     ++stats_.rollouts;
@@ -535,6 +578,87 @@ class PrediKCS {
     set_alive(work_.slot, true);
     ++stats_.arms_completed;
     score_arm(work_.slot);
+  }
+
+  // Rollout lanes (pks/rollout_lanes.hpp): the goal model's rollouts, on a profile that has
+  // them, for a robot whose generated code has fk_jacobian_lanes.
+  bool lanes_usable() const {
+    if constexpr (Profile::kRolloutLanes) {
+      return chain_->model()->fk_jacobian_lanes != nullptr && op_->uses_goals();
+    } else {
+      return false;
+    }
+  }
+  bool in_lanes(int rollout) const {
+    return batch_.active && rollout >= batch_.r0 && rollout < batch_.r1;
+  }
+  // Lane l's state before step s (for continuing its rollout in scalar code).
+  void lanes_state(int s, int l, Vec* q, Vec* v) const {
+    if constexpr (Profile::kRolloutLanes) {
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        (*q)(j) = lanes_.q_hist[s][j][l];
+        (*v)(j) = lanes_.v_hist[s][j][l];
+      }
+    } else {
+      (void)s, (void)l, (void)q, (void)v;
+    }
+  }
+  // Rollouts work_.rollout .. +kLanes-1 (at most k) of the arm in progress, side by side. The
+  // rng is drawn in the scalar search's order: each rollout's goal, then its steps' normals.
+  // Cost: L lane steps and (1 + 6 L) draws per lane.
+  void run_lanes(Rng* rng) {
+    if constexpr (Profile::kRolloutLanes) {
+      constexpr int W = lanes::kLanes;
+      Arm& a = arms_[work_.slot];
+      const int r0 = work_.rollout;
+      const int r1 = r0 + W < p_.k ? r0 + W : p_.k;
+      typename Lanes::Setup S;
+      S.chain = chain_;
+      S.plant = plant_;
+      S.dt = p_.dt;
+      S.alpha = p_.alpha;
+      S.damping_max = p_.damping_max;
+      S.damping_m0 = p_.damping_manip_threshold;
+      S.reward = p_.reward;
+      S.target = a.target.data();
+      S.q0 = work_.q0.data();
+      S.v0 = work_.v0.data();
+      S.ev0 = &work_.ev0;
+      S.noise_frac = op_->noise_frac();
+      S.speed = op_->command_speed();
+      S.steps = sz_.steps;
+      const int draws = 6 * sz_.steps;
+      std::uint64_t bits[6 * Profile::kMaxSteps];
+      for (int l = 0; l < W; ++l) {  // bound: kLanes
+        if (r0 + l >= r1) {  // an idle lane repeats lane 0 (its results are not used)
+          S.goal[l] = S.goal[0];
+          for (int st = 0; st < sz_.steps; ++st)  // bound: kMaxSteps
+            for (int i = 0; i < 6; ++i) lanes_.normal[st][i][l] = lanes_.normal[st][i][0];  // bound: 6
+          continue;
+        }
+        batch_.start[l] = *rng;
+        Rollout& ro = a.r[r0 + l];
+        ro.goal = op_->sample_goal(rng);
+        ro.p_gen = op_->goal_probability(ro.goal);
+        S.goal[l] = &op_->goal(ro.goal);
+        for (int i = 0; i < draws; ++i) bits[i] = rng->next_u64();  // bound: 6 kMaxSteps
+        lanes_.set_normals(l, bits, draws);
+      }
+      lanes_.run(S);
+      ++stats_.lane_batches;
+      for (int r = r0; r < r1; ++r) {  // bound: kLanes
+        const int l = r - r0;
+        Rollout& ro = a.r[r];
+        for (int st = 0; st < sz_.steps; ++st) ro.reward[st] = lanes_.reward_out[st][l];  // bound: kMaxSteps
+        for (int st = 0; st < sz_.align_states; ++st)  // bound: kMaxAlignStates
+          for (int j = 0; j < N; ++j) ro.q[st][j] = static_cast<float>(lanes_.q_hist[st][j][l]);  // bound: N
+      }
+      batch_.active = true;
+      batch_.r0 = r0;
+      batch_.r1 = r1;
+    } else {
+      (void)rng;
+    }
   }
 
   // s_i -> s_{i+1} (eq. 11) and the reward of that transition (eqs. 14-17).
@@ -570,6 +694,17 @@ class PrediKCS {
   double discount_[Profile::kMaxSteps] = {};
 
   Arm arms_[Profile::kMaxArms];
+  // Rollout lanes: which rollouts of the arm in progress are computed, and the rng at the start
+  // of each (to go back to on settle()).
+  struct Batch {
+    bool active = false;
+    int r0 = 0, r1 = 0;  // rollouts [r0, r1) of the arm in progress
+    Rng start[lanes::kLanes];
+  };
+  struct NoLanes {};
+  using Lanes = RolloutLanes<N, Profile::kMaxSteps>;
+  Batch batch_;
+  typename std::conditional<Profile::kRolloutLanes, Lanes, NoLanes>::type lanes_;
   double cell_[Profile::kMaxArms][N] = {};  // arms_[i].target, compact (in_best_cell)
   bool live_[Profile::kMaxArms] = {};       // arms_[i].alive
   bool wrapped_[N] = {};                    // continuous joints (distances wrapped)

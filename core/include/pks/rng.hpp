@@ -46,31 +46,47 @@ class Rng {
   // (relative error below 1.2e-9 over the whole range): one uniform, a degree-5/5 rational
   // function, and a log and sqrt only in the 4.85% of draws in the tails. Bounded cost, no
   // rejection loop, no cached state; several times cheaper than Box-Muller's log + sincos.
-  double normal() {
-    // (0, 1) exclusive: the tails take log(u) and log(1 - u).
-    const double u = (static_cast<double>(next_u64() >> 11) + 0.5) * 0x1.0p-53;
-    constexpr double a1 = -3.969683028665376e+01, a2 = 2.209460984245205e+02,
-                     a3 = -2.759285104469687e+02, a4 = 1.383577518672690e+02,
-                     a5 = -3.066479806614716e+01, a6 = 2.506628277459239e+00;
-    constexpr double b1 = -5.447609879822406e+01, b2 = 1.615858368580409e+02,
-                     b3 = -1.556989798598866e+02, b4 = 6.680131188771972e+01,
-                     b5 = -1.328068155288572e+01;
-    constexpr double c1 = -7.784894002430293e-03, c2 = -3.223964580411365e-01,
-                     c3 = -2.400758277161838e+00, c4 = -2.549732539343734e+00,
-                     c5 = 4.374664141464968e+00, c6 = 2.938163982698783e+00;
-    constexpr double d1 = 7.784695709041462e-03, d2 = 3.224671290700398e-01,
-                     d3 = 2.445134137142996e+00, d4 = 3.754408661907416e+00;
-    constexpr double p_low = 0.02425;
-    if (u < p_low || u > 1.0 - p_low) {
-      const double t = std::sqrt(-2.0 * math::log(u < p_low ? u : 1.0 - u));
-      const double x = (((((c1 * t + c2) * t + c3) * t + c4) * t + c5) * t + c6) /
-                       ((((d1 * t + d2) * t + d3) * t + d4) * t + 1.0);
-      return u < p_low ? x : -x;
+  double normal() { return normal_from_bits(next_u64()); }
+
+  // The normal() of one 64-bit draw. The rollout lanes (pks/rollout_lanes.hpp) take the draws
+  // in the same order and compute the central branch side by side (NormalCoefficients), the
+  // tails with this function.
+  struct NormalCoefficients {
+    static constexpr double a1 = -3.969683028665376e+01, a2 = 2.209460984245205e+02,
+                            a3 = -2.759285104469687e+02, a4 = 1.383577518672690e+02,
+                            a5 = -3.066479806614716e+01, a6 = 2.506628277459239e+00;
+    static constexpr double b1 = -5.447609879822406e+01, b2 = 1.615858368580409e+02,
+                            b3 = -1.556989798598866e+02, b4 = 6.680131188771972e+01,
+                            b5 = -1.328068155288572e+01;
+    static constexpr double c1 = -7.784894002430293e-03, c2 = -3.223964580411365e-01,
+                            c3 = -2.400758277161838e+00, c4 = -2.549732539343734e+00,
+                            c5 = 4.374664141464968e+00, c6 = 2.938163982698783e+00;
+    static constexpr double d1 = 7.784695709041462e-03, d2 = 3.224671290700398e-01,
+                            d3 = 2.445134137142996e+00, d4 = 3.754408661907416e+00;
+    static constexpr double p_low = 0.02425;
+    // The uniform in (0, 1) of a draw, and the central branch (p_low <= u <= 1 - p_low).
+    template <class T>
+    static T central(T u) {
+      const T q = u - 0.5;
+      const T r = q * q;
+      return (((((a1 * r + a2) * r + a3) * r + a4) * r + a5) * r + a6) * q /
+             (((((b1 * r + b2) * r + b3) * r + b4) * r + b5) * r + 1.0);
     }
-    const double q = u - 0.5;
-    const double r = q * q;
-    return (((((a1 * r + a2) * r + a3) * r + a4) * r + a5) * r + a6) * q /
-           (((((b1 * r + b2) * r + b3) * r + b4) * r + b5) * r + 1.0);
+  };
+  static double uniform_open(std::uint64_t bits) {
+    // (0, 1) exclusive: the tails take log(u) and log(1 - u).
+    return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53;
+  }
+  static double normal_from_bits(std::uint64_t bits) {
+    using C = NormalCoefficients;
+    const double u = uniform_open(bits);
+    if (u < C::p_low || u > 1.0 - C::p_low) {
+      const double t = std::sqrt(-2.0 * math::log(u < C::p_low ? u : 1.0 - u));
+      const double x = (((((C::c1 * t + C::c2) * t + C::c3) * t + C::c4) * t + C::c5) * t + C::c6) /
+                       ((((C::d1 * t + C::d2) * t + C::d3) * t + C::d4) * t + 1.0);
+      return u < C::p_low ? x : -x;
+    }
+    return C::central(u);
   }
 
  private:

@@ -1,6 +1,6 @@
 // Immutable description of one serial chain, as emitted by robots/urdf2cpp.py.
 //
-// A RobotModel is const data plus three function pointers to straight-line generated code, so
+// A RobotModel is const data plus four function pointers to straight-line generated code, so
 // it can live in flash (Pinocchio's Model/Data split: the model never changes, the controller
 // state is the only thing that does).
 //
@@ -25,6 +25,8 @@ enum class JointType : unsigned char {
 using FkFn = void (*)(const double* q, double* pos, double* rot);
 using JacobianFn = void (*)(const double* q, double* J);
 using FkJacobianFn = void (*)(const double* q, double* pos, double* rot, double* J);
+// fk_jacobian on kLanes joint vectors at once, arrays [entry][kLanes] (pks/lanes.hpp).
+using FkJacobianLanesFn = void (*)(const double* q, double* pos, double* rot, double* J);
 
 struct RobotModel {
   const char* name;       // identifier used to choose the robot, e.g. "fetch_gripper"
@@ -40,6 +42,7 @@ struct RobotModel {
   FkFn fk;                         // pose only
   JacobianFn jacobian;             // Jacobian only
   FkJacobianFn fk_jacobian;        // both, sharing the chain products (the hot-loop entry)
+  FkJacobianLanesFn fk_jacobian_lanes;  // fk_jacobian for kLanes rollouts side by side; may be null
 };
 
 }  // namespace pks

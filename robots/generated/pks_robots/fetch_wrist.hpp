@@ -17,6 +17,10 @@ constexpr int kDof = 7;
 void fk(const double* q, double* pos, double* rot);
 void jacobian(const double* q, double* J);
 void fk_jacobian(const double* q, double* pos, double* rot, double* J);
+// fk_jacobian for kLanes joint vectors at once (pks/lanes.hpp): q[kDof][kLanes],
+// pos[3][kLanes], rot[9][kLanes], J[6 * kDof][kLanes]; lane l is fk_jacobian of lane l
+// bit for bit.
+void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J);
 
 extern const ::pks::RobotModel kModel;
 

@@ -1,0 +1,400 @@
+// PrediKCS rollouts in lanes: up to kLanes rollouts of one arm (the same start state, the same
+// target, each with its own goal and noise) advanced in lockstep, one lane per rollout
+// (docs/design.md, "Rollouts in lanes").
+//
+// Each lane computes exactly what PrediKCS::step_once computes for its rollout, operation for
+// operation, so every reward and state is the scalar path's bit for bit
+// (tests/core/test_lanes.cpp compares them on random states). The scalar functions this mirrors:
+//   OperatorModel::sample_command (goal model)  -> command()
+//   Chain::difference, PseudoInverse::solve_with_nullspace -> joint_command()
+//   plant_step_closed                              -> plant()
+//   Chain::evaluate (fk_jacobian, factor, damping) -> evaluate()
+//   transition_reward                              -> reward()
+// Eigen's fixed-size products and norms sum in halves (lanes::Halves); the hand-written loops
+// of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
+// be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
+//
+// Cost: kLanes rollouts of L steps for about the price of one lane's scalar work where the
+// vector holds all lanes (AVX-512); the atan2 calls (2 per step per lane) stay scalar.
+// Memory: this object, ~(2 L + 14 N + 90) * kLanes doubles; nothing else, nothing allocated.
+#pragma once
+
+#include <cmath>
+
+#include "pks/chain.hpp"
+#include "pks/lanes.hpp"
+#include "pks/plant.hpp"
+#include "pks/pose.hpp"
+#include "pks/rng.hpp"
+
+namespace pks {
+
+template <int N, int MaxSteps>
+class RolloutLanes {
+ public:
+  static constexpr int W = lanes::kLanes;
+  using V = lanes::V;
+  using Mask = lanes::Mask;
+
+  struct Setup {
+    const Chain<N>* chain;
+    PlantLimits plant;
+    double dt, alpha, damping_max, damping_m0;
+    RewardWeights reward;
+    const double* target;    // N: the arm's q* (eq. 9)
+    const double* q0;        // N: start state of every rollout
+    const double* v0;        // N
+    const ChainEval<N>* ev0; // evaluation at q0
+    const Pose* goal[W];     // each lane's goal (section 4.2.2)
+    double noise_frac;       // OperatorModel::noise_frac()
+    double speed;            // OperatorModel::command_speed()
+    int steps;               // L <= MaxSteps
+  };
+
+  // Inputs: normal[s][i][l] is the i-th normal draw of step s of lane l, in the order
+  // sample_command draws them.
+  double normal[MaxSteps][6][W];
+  // Outputs: the reward of each step, and the state before each step (hist[s]; hist[L] after
+  // the last), for storing alignment states and for continuing a lane in scalar code.
+  double reward_out[MaxSteps][W];
+  double q_hist[MaxSteps + 1][N][W];
+  double v_hist[MaxSteps + 1][N][W];
+
+  // Lane l's normal draws from raw rng words, in order (normal[s][i][l] from bits[6 s + i]):
+  // Rng::normal_from_bits, with the central branch computed kLanes draws at a time.
+  void set_normals(int l, const std::uint64_t* bits, int count) {
+    typedef unsigned long long U __attribute__((vector_size(8 * W)));
+    using C = Rng::NormalCoefficients;
+    double* out = &normal[0][0][0];
+    int f = 0;
+    for (; f + W <= count; f += W) {  // bound: count / kLanes
+      U b;
+      __builtin_memcpy(&b, bits + f, sizeof b);
+      const V u = (__builtin_convertvector(b >> 11, V) + 0.5) * 0x1.0p-53;
+      const V x = C::central(u);
+      const unsigned tails = lanes::bits((u < C::p_low) | (u > 1.0 - C::p_low));
+      for (int i = 0; i < W; ++i) {  // bound: kLanes
+        out[(f + i) * W + l] = (tails & (1u << i)) ? Rng::normal_from_bits(bits[f + i]) : x[i];
+      }
+    }
+    for (; f < count; ++f) out[f * W + l] = Rng::normal_from_bits(bits[f]);  // bound: kLanes - 1
+  }
+
+  // Runs S.steps steps of every lane. Cost: S.steps lane steps.
+  void run(const Setup& S) {
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      for (int l = 0; l < W; ++l) {  // bound: kLanes
+        q_[j][l] = S.q0[j];
+        v_[j][l] = S.v0[j];
+      }
+    }
+    broadcast(*S.ev0);
+    for (int i = 0; i < 3; ++i) {  // bound: 3
+      for (int l = 0; l < W; ++l) gp_[i][l] = S.goal[l]->p(i);  // bound: kLanes
+    }
+    for (int i = 0; i < 9; ++i) {  // bound: 9
+      for (int l = 0; l < W; ++l) gR_[i][l] = S.goal[l]->R.data()[i];  // bound: kLanes
+    }
+    copy_state(0);
+    for (int s = 0; s < S.steps; ++s) {  // bound: steps <= MaxSteps
+      V u[6];
+      command(S, s, u);
+      V qdot[N];
+      joint_command(S, u, qdot);
+      // The current pose is needed by the reward after the state moves on.
+      V cp[3], cR[9];
+      for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
+      for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
+      plant(S, qdot);
+      evaluate(S);
+      lanes::store(reward_out[s], reward(S, cp, cR, u));
+      copy_state(s + 1);
+    }
+  }
+
+ private:
+  static V ld(const double* p) { return lanes::load(p); }
+  static Mask all() { return Mask{} - 1; }
+
+  void copy_state(int s) {
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      for (int l = 0; l < W; ++l) {  // bound: kLanes
+        q_hist[s][j][l] = q_[j][l];
+        v_hist[s][j][l] = v_[j][l];
+      }
+    }
+  }
+
+  void broadcast(const ChainEval<N>& e) {
+    for (int l = 0; l < W; ++l) {  // bound: kLanes
+      for (int i = 0; i < 3; ++i) pos_[i][l] = e.pose.p(i);          // bound: 3
+      for (int i = 0; i < 9; ++i) R_[i][l] = e.pose.R.data()[i];     // bound: 9
+      for (int i = 0; i < 6 * N; ++i) J_[i][l] = e.J.data()[i];      // bound: 6N
+      m_[l] = e.m;
+    }
+    // The factorization: re-factor from J with the same damping (the same operations as the
+    // scalar factor() that produced e.P, so the same bits).
+    V J[6 * N];
+    for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
+    Mask ok;
+    factor(J, lanes::splat(e.lambda2), L_, d_, inv_d_, &ok);
+  }
+
+  // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves).
+  static void factor(const V* J, V damping2, V (*L)[6], V* d, V* inv_d, Mask* ok_out) {
+    V A[6][6];
+    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+      for (int c = 0; c <= r; ++c) {  // bound: r + 1
+        V acc = lanes::splat(0.0);
+        for (int k = 0; k < N; ++k) acc += J[6 * k + r] * J[6 * k + c];  // bound: N
+        A[r][c] = acc;
+      }
+      A[r][r] += damping2;
+    }
+    Mask ok = all();
+    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
+      V dc = A[c][c];
+      for (int k = 0; k < c; ++k) dc -= L[c][k] * L[c][k] * d[k];  // bound: c
+      ok &= dc > 0.0;
+      d[c] = dc;
+      inv_d[c] = 1.0 / dc;
+      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c
+        V acc = A[r][c];
+        for (int k = 0; k < c; ++k) acc -= L[r][k] * L[c][k] * d[k];  // bound: c
+        L[r][c] = acc * inv_d[c];
+      }
+    }
+    const V zero = lanes::splat(0.0);
+    for (int r = 0; r < 6; ++r) {  // bound: 6
+      d[r] = lanes::select(ok, d[r], zero);
+      inv_d[r] = lanes::select(ok, inv_d[r], zero);
+      for (int k = 0; k < r; ++k) L[r][k] = lanes::select(ok, L[r][k], zero);  // bound: r
+    }
+    *ok_out = ok;
+  }
+
+  // PseudoInverse::solve6.
+  void solve6(const V* b, V* x) const {
+    V y[6];
+    for (int r = 0; r < 6; ++r) {  // bound: 6
+      V acc = b[r];
+      for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
+      y[r] = acc;
+    }
+    for (int r = 5; r >= 0; --r) {  // bound: 6
+      V acc = y[r] * inv_d_[r];
+      for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x[k];  // bound: 5 - r
+      x[r] = acc;
+    }
+  }
+
+  // OperatorModel::sample_command, goal model: twist_toward the lane's goal, noise, rescale.
+  void command(const Setup& S, int s, V* u) const {
+    V fR[9], M[9];
+    for (int i = 0; i < 9; ++i) fR[i] = ld(R_[i]);  // bound: 9
+    // M = goal.R * R^T (column-major: X(r, c) = X[3c + r]).
+    for (int r = 0; r < 3; ++r) {  // bound: 3
+      for (int c = 0; c < 3; ++c) {  // bound: 3
+        M[3 * c + r] = lanes::sum3(ld(gR_[r]) * fR[c], ld(gR_[3 + r]) * fR[3 + c],
+                                   ld(gR_[6 + r]) * fR[6 + c]);
+      }
+    }
+    // rotation_log(M).
+    const V s0 = M[5] - M[7], s1 = M[6] - M[2], s2 = M[1] - M[3];
+    const V sn = 0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2));
+    const V cs = 0.5 * (lanes::sum3(M[0], M[4], M[8]) - 1.0);
+    const V th = lanes::vatan2(sn, cs);
+    const V f = th / (2.0 * sn);
+    const Mask small = sn < 1e-12;
+    V w[3] = {lanes::select(small, 0.5 * s0, f * s0), lanes::select(small, 0.5 * s1, f * s1),
+              lanes::select(small, 0.5 * s2, f * s2)};
+    const unsigned near_pi = lanes::bits((sn < 1e-9) & (cs < 0.0));
+    if (near_pi != 0u) {
+      for (int l = 0; l < W; ++l) {  // bound: kLanes
+        if (!(near_pi & (1u << l))) continue;
+        Mat3 Ml;
+        for (int i = 0; i < 9; ++i) Ml.data()[i] = M[i][l];  // bound: 9
+        const Vec3 wl = rotation_log(Ml);
+        for (int i = 0; i < 3; ++i) w[i][l] = wl(i);  // bound: 3
+      }
+    }
+    V ustar[6];
+    for (int i = 0; i < 3; ++i) {  // bound: 3
+      ustar[i] = ld(gp_[i]) - ld(pos_[i]);
+      ustar[3 + i] = w[i];
+    }
+    V sq[6];
+    for (int i = 0; i < 6; ++i) {  // bound: 6 components
+      u[i] = ustar[i] + S.noise_frac * lanes::vabs(ustar[i]) * ld(normal[s][i]);
+      sq[i] = u[i] * u[i];
+    }
+    const V n = lanes::vsqrt(lanes::Halves<0, 6>::of(sq));
+    const Mask pos = n > 0.0;
+    const V scale = S.speed / n;
+    for (int i = 0; i < 6; ++i) u[i] = lanes::select(pos, u[i] * scale, u[i]);  // bound: 6
+  }
+
+  // z = alpha * difference(target, q) (eq. 9), then solve_with_nullspace(u, z) (eq. 10).
+  void joint_command(const Setup& S, const V* u, V* qdot) const {
+    const JointType* types = S.chain->types();
+    V z[N];
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      V dj = S.target[j] - ld(q_[j]);
+      if (types[j] == JointType::kContinuous) dj = lanes::wrap_angle(dj);
+      z[j] = S.alpha * dj;
+    }
+    V r[6];
+    for (int i = 0; i < 6; ++i) {  // bound: 6 rows
+      V t[N];
+      for (int k = 0; k < N; ++k) t[k] = ld(J_[6 * k + i]) * z[k];  // bound: N
+      r[i] = u[i] - lanes::Halves<0, N>::of(t);
+    }
+    V x[6];
+    solve6(r, x);
+    for (int k = 0; k < N; ++k) {  // bound: N joints
+      V t[6];
+      for (int i = 0; i < 6; ++i) t[i] = ld(J_[6 * k + i]) * x[i];  // bound: 6
+      qdot[k] = z[k] + lanes::Halves<0, 6>::of(t);
+    }
+  }
+
+  // plant_step_closed with every branch as a select, the integer substep counts held in
+  // doubles (exact: they are below 2^53).
+  static V ramp_sum(V v0, V vc, double ad, V m, V n) {
+    const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
+    const V full = n * v0 + sgn * ad * 0.5 * n * (n + 1.0);
+    const V part = m * v0 + sgn * ad * 0.5 * m * (m + 1.0) + (n - m) * vc;
+    return lanes::select(n <= m, full, part);
+  }
+  void plant(const Setup& S, const V* qdot) {
+    const PlantLimits& P = S.plant;
+    const long n = plant_substeps(S.dt, P.substep);
+    const double d = S.dt / static_cast<double>(n);
+    const double ad = P.accel * d;
+    const V nd = lanes::splat(static_cast<double>(n));
+    const V n1 = nd + 1.0;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      const V qc = qdot[j];
+      const V vc = lanes::select(qc < -P.velocity[j], lanes::splat(-P.velocity[j]),
+                                 lanes::select(qc > P.velocity[j], lanes::splat(P.velocity[j]), qc));
+      const V v0 = ld(v_[j]);
+      V qj = ld(q_[j]);
+      const V gap = lanes::vabs(vc - v0);
+      const V md = gap / ad;
+      V m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat(0.0), md)));
+      m = lanes::select((m > 0.0) & (m * ad >= gap), m - 1.0, m);
+      m = lanes::select(m > nd, nd, m);
+      const Mask flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
+      const V r0 = lanes::vabs(v0) / ad;
+      V i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat(0.0), r0)));
+      i0 = lanes::select(i0 < r0, i0 + 1.0, i0);
+      i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
+      const V split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
+      const bool bounded = P.types[j] != JointType::kContinuous;
+      const V lo = lanes::splat(P.lower[j]), hi = lanes::splat(P.upper[j]);
+      const V rs_split = ramp_sum(v0, vc, ad, m, split);
+      qj += d * rs_split;
+      if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
+      V q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
+      if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
+      qj = lanes::select(split < nd, q2, qj);
+      if (!bounded) qj = lanes::wrap_angle(qj);
+      const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
+      lanes::store(q_[j], qj);
+      lanes::store(v_[j], lanes::select(nd <= m, v0 + sgn * ad * nd, vc));
+    }
+  }
+
+  // Chain::evaluate at the new state.
+  void evaluate(const Setup& S) {
+    S.chain->model()->fk_jacobian_lanes(&q_[0][0], &pos_[0][0], &R_[0][0], &J_[0][0]);
+    V J[6 * N];
+    for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
+    Mask ok;
+    factor(J, lanes::splat(0.0), L_, d_, inv_d_, &ok);
+    V prod = lanes::splat(1.0);
+    for (int c = 0; c < 6; ++c) prod *= d_[c];  // bound: 6
+    const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
+    lanes::store(m_, m);
+    if (!(S.damping_max > 0.0)) return;
+    const Mask need = ~(m >= S.damping_m0);
+    if (lanes::bits(need) == 0u) return;
+    const V r = S.damping_m0 > 0.0 ? 1.0 - m / S.damping_m0 : lanes::splat(1.0);
+    const V lambda2 = lanes::select(need, S.damping_max * S.damping_max * r * r, lanes::splat(0.0));
+    V L2[6][6], d2[6], inv2[6];
+    factor(J, lambda2, L2, d2, inv2, &ok);
+    for (int c = 0; c < 6; ++c) {  // bound: 6
+      d_[c] = lanes::select(need, d2[c], d_[c]);
+      inv_d_[c] = lanes::select(need, inv2[c], inv_d_[c]);
+      for (int k = 0; k < c; ++k) L_[c][k] = lanes::select(need, L2[c][k], L_[c][k]);  // bound: c
+    }
+  }
+
+  // transition_reward: from the pose before the step (cp, cR), the command u, and the new state.
+  V reward(const Setup& S, const V* cp, const V* cR, const V* u) const {
+    // ideal = apply_twist(current pose, u, dt).
+    V w[3], ip[3];
+    for (int i = 0; i < 3; ++i) {  // bound: 3
+      ip[i] = cp[i] + S.dt * u[i];
+      w[i] = S.dt * u[3 + i];
+    }
+    const V th2 = lanes::sum3(w[0] * w[0], w[1] * w[1], w[2] * w[2]);
+    const Mask tiny = th2 < 1e-12;
+    const V th = lanes::vsqrt(th2);
+    V sn, cs;
+    lanes::vsincos(th, &sn, &cs);
+    const V a = lanes::select(tiny, 1.0 - th2 / 6.0, sn / th);
+    const V b = lanes::select(tiny, 0.5 - th2 / 24.0, (1.0 - cs) / th2);
+    const V zero = lanes::splat(0.0);
+    // K = [w]x, column-major.
+    const V K[9] = {zero, w[2], -w[1], -w[2], zero, w[0], w[1], -w[0], zero};
+    V E[9];
+    for (int r = 0; r < 3; ++r) {  // bound: 3
+      for (int c = 0; c < 3; ++c) {  // bound: 3
+        const V kk = lanes::sum3((b * K[r]) * K[3 * c], (b * K[3 + r]) * K[3 * c + 1],
+                                 (b * K[6 + r]) * K[3 * c + 2]);
+        E[3 * c + r] = ((r == c ? 1.0 : 0.0) + a * K[3 * c + r]) + kk;
+      }
+    }
+    V iR[9];
+    for (int r = 0; r < 3; ++r) {  // bound: 3
+      for (int c = 0; c < 3; ++c) {  // bound: 3
+        iR[3 * c + r] = lanes::sum3(E[r] * cR[3 * c], E[3 + r] * cR[3 * c + 1],
+                                    E[6 + r] * cR[3 * c + 2]);
+      }
+    }
+    // pose_sq_distance(new pose, ideal): rotation_angle(new R, ideal R) and the position gap.
+    V nR[9], Mr[9];
+    for (int i = 0; i < 9; ++i) nR[i] = ld(R_[i]);  // bound: 9
+    for (int r = 0; r < 3; ++r) {  // bound: 3
+      for (int c = 0; c < 3; ++c) {  // bound: 3
+        Mr[3 * c + r] = lanes::sum3(nR[3 * r] * iR[3 * c], nR[3 * r + 1] * iR[3 * c + 1],
+                                    nR[3 * r + 2] * iR[3 * c + 2]);
+      }
+    }
+    const V s0 = Mr[5] - Mr[7], s1 = Mr[6] - Mr[2], s2 = Mr[1] - Mr[3];
+    const V ang = lanes::vatan2(0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2)),
+                                0.5 * (lanes::sum3(Mr[0], Mr[4], Mr[8]) - 1.0));
+    const V dp0 = ld(pos_[0]) - ip[0], dp1 = ld(pos_[1]) - ip[1], dp2 = ld(pos_[2]) - ip[2];
+    const V psd = lanes::sum3(dp0 * dp0, dp1 * dp1, dp2 * dp2) + ang * ang;
+    // Chain::near_limit_count at the new q.
+    const double* lower = S.chain->lower();
+    const double* upper = S.chain->upper();
+    V count = zero;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (!S.chain->bounded(j)) continue;
+      const V qj = ld(q_[j]);
+      const Mask near = ((upper[j] - qj) < S.reward.limit_zone) | ((qj - lower[j]) < S.reward.limit_zone);
+      count = count + lanes::select(near, lanes::splat(1.0), zero);
+    }
+    return S.reward.distance * psd + S.reward.manipulability * ld(m_) + S.reward.joint_limit * count;
+  }
+
+  // Lane state, [entry][lane].
+  double q_[N][W], v_[N][W];
+  double pos_[3][W], R_[9][W], J_[6 * N][W], m_[W];
+  V L_[6][6], d_[6], inv_d_[6];
+  double gp_[3][W], gR_[9][W];  // each lane's goal pose
+};
+
+}  // namespace pks

@@ -1,0 +1,278 @@
+// The PrediKCS rollout lanes (core/include/pks/rollout_lanes.hpp) against the one-rollout-at-a-
+// time search, bit for bit: two controllers, one on the desktop profile (lanes) and one on the
+// same profile with lanes turned off, get the same inputs and step budgets over many cycles.
+// Every output, every search counter and the rng state must be identical. The runs cover both
+// Fetch tips' chain and the Kinova (continuous joints), damping near singularities, velocity
+// reversals in the plant, k above the lane count, resets and budgets that end a batch midway
+// (settle()). Also: the lane helpers against their scalar originals, and Eigen's summation order.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <random>
+
+#include "pks/controller.hpp"
+#include "pks/lanes.hpp"
+#include "pks_robots/fetch_gripper.hpp"
+#include "pks_robots/kinova_gen3.hpp"
+
+#include "pks_cmocka.h"
+
+using namespace pks;
+
+namespace {
+
+struct ProfileScalar : ProfileDesktop {
+  static constexpr bool kRolloutLanes = false;
+};
+constexpr int N = 7;
+using Vec = VecN<N>;
+using LaneCtl = Controller<ProfileDesktop>;
+using ScalarCtl = Controller<ProfileScalar>;
+
+template <class C>
+void set_goals(C* c) {
+  Pose g[4];
+  const double pts[4][3] = {{0.75, 0.0, -0.55}, {0.3, 0.6, -0.5}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
+  Mat3 down;
+  down << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  for (int i = 0; i < 4; ++i) {
+    g[i].p = Vec3(pts[i][0], pts[i][1], pts[i][2]);
+    g[i].R = i % 2 == 0 ? down : Mat3::Identity();
+  }
+  c->operator_model().set_goals(g, 4);
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+struct Case {
+  const char* name;
+  const RobotModel* robot;
+  Params p;
+  Vec q0;
+  int cycles;
+};
+
+// Runs one case; returns the lane batches the lane controller computed.
+std::uint64_t compare(const Case& cs, std::uint64_t seed) {
+  std::printf("%s: %d cycles, seed %llu\n", cs.name, cs.cycles, static_cast<unsigned long long>(seed));
+  std::unique_ptr<LaneCtl> a(new LaneCtl());
+  std::unique_ptr<ScalarCtl> b(new ScalarCtl());
+  assert_true(a->init(cs.p, cs.robot) == CoreStatus::kOk);
+  assert_true(b->init(cs.p, cs.robot) == CoreStatus::kOk);
+  set_goals(a.get());
+  set_goals(b.get());
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Vec q = cs.q0;
+  Vec v = Vec::Zero();
+  double t = 0.1;
+  long mismatches = 0;
+  for (int i = 0; i < cs.cycles; ++i) {
+    StepInput<N> in;
+    in.q = q;
+    in.v = v;
+    in.twist.setZero();
+    const double r = u01(g);
+    if (r > 0.1) {  // mostly a gamepad command; sometimes none
+      for (int k = 0; k < 3; ++k) in.twist(k) = 0.075 * (2.0 * u01(g) - 1.0);
+      if (r > 0.8) in.twist(3 + (i % 3)) = 0.2 * (2.0 * u01(g) - 1.0);
+    }
+    in.twist_time_s = t;
+    in.now_s = t;
+    in.gripper_event = u01(g) < 0.05;
+    Budget bud;
+    // Budgets that end batches anywhere: a batch of 8 rollouts of L steps is 8 L units.
+    bud.steps = static_cast<std::int64_t>(u01(g) * 900.0);
+    StepOutput<N> oa, ob;
+    a->step(in, bud, &oa);
+    b->step(in, bud, &ob);
+    for (int j = 0; j < N; ++j) mismatches += !same(oa.qdot(j), ob.qdot(j));
+    mismatches += oa.flags != ob.flags;
+    mismatches += oa.search_units != ob.search_units;
+    if (u01(g) < 0.2) {  // idle-time search between cycles
+      Budget idle;
+      idle.steps = static_cast<std::int64_t>(u01(g) * 400.0);
+      mismatches += a->search(idle) != b->search(idle);
+    }
+    if (u01(g) < 0.02) {
+      a->reset();
+      b->reset();
+    }
+    for (int j = 0; j < N; ++j) {
+      v(j) = oa.qdot(j);
+      q(j) += cs.p.period_s * oa.qdot(j);
+    }
+    t += cs.p.period_s;
+  }
+  const SearchStats& sa = a->predikcs().stats();
+  const SearchStats& sb = b->predikcs().stats();
+  mismatches += sa.rollout_steps != sb.rollout_steps;
+  mismatches += sa.rollouts != sb.rollouts;
+  mismatches += sa.arms_completed != sb.arms_completed;
+  mismatches += sa.arms_dropped != sb.arms_dropped;
+  mismatches += sa.arms_expired != sb.arms_expired;
+  mismatches += sa.reevaluations != sb.reevaluations;
+  mismatches += sa.voo_uniform != sb.voo_uniform;
+  mismatches += sa.voo_gaussian != sb.voo_gaussian;
+  mismatches += sa.voo_cell_misses != sb.voo_cell_misses;
+  Vec ta, tb;
+  double va = 0.0, vb = 0.0;
+  const bool ha = a->predikcs().best(&ta, &va), hb = b->predikcs().best(&tb, &vb);
+  mismatches += ha != hb;
+  if (ha && hb) {
+    mismatches += !same(va, vb);
+    for (int j = 0; j < N; ++j) mismatches += !same(ta(j), tb(j));
+  }
+  // The two searches must leave the shared generator in the same state too.
+  a->predikcs().settle(&a->rng());
+  mismatches += a->rng().next_u64() != b->rng().next_u64();
+  std::printf("  %llu arms, %llu rollout steps, %llu lane batches (%llu ended early), "
+              "%ld mismatches\n",
+              static_cast<unsigned long long>(sa.arms_completed),
+              static_cast<unsigned long long>(sa.rollout_steps),
+              static_cast<unsigned long long>(sa.lane_batches),
+              static_cast<unsigned long long>(sa.lane_settles), mismatches);
+  assert_int_equal(mismatches, 0);
+  assert_int_equal(sb.lane_batches, 0);
+  // Not vacuous: the lanes ran, and batches were ended midway.
+  assert_true(sa.lane_batches > 50);
+  assert_true(sa.lane_settles > 5);
+  return sa.lane_batches;
+}
+
+Vec fetch_start() {
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  return q;
+}
+
+void test_fetch_long_preset(void** state) {
+  (void)state;
+  Case c{"fetch, long-horizon preset", &robots::fetch_gripper::kModel,
+         preset_params(Preset::kPrediKCSLong), fetch_start(), 300};
+  c.p.seed = 11;
+  compare(c, 101);
+}
+
+void test_fetch_on_robot_and_short(void** state) {
+  (void)state;
+  Case c{"fetch, on-robot preset", &robots::fetch_gripper::kModel,
+         preset_params(Preset::kPrediKCSOnRobot), fetch_start(), 200};
+  c.p.seed = 12;
+  compare(c, 102);
+  Case s{"fetch, short-horizon preset", &robots::fetch_gripper::kModel,
+         preset_params(Preset::kPrediKCSShort), fetch_start(), 200};
+  s.p.seed = 13;
+  compare(s, 103);
+}
+
+// Near the elbow singularity with damping from a high threshold, a low acceleration limit (the
+// plant ramps, and reverses velocity within a step), and k = 16: two batches per arm.
+void test_fetch_singular_ramps_two_batches(void** state) {
+  (void)state;
+  Case c{"fetch, stretched arm, damping, slow plant, k 16", &robots::fetch_gripper::kModel,
+         preset_params(Preset::kPrediKCSLong), Vec::Zero(), 200};
+  c.q0 << 0.3, 0.0, 0.0, 0.02, 0.0, 0.01, 0.0;
+  c.p.seed = 14;
+  c.p.k = 16;
+  c.p.damping_max = 0.2;
+  c.p.damping_manip_threshold = 0.08;
+  c.p.accel_limit = 0.3;
+  c.p.plant_substep_s = 0.03;
+  compare(c, 104);
+}
+
+void test_kinova_continuous_joints(void** state) {
+  (void)state;
+  Case c{"kinova gen3 (continuous joints), long-horizon preset", &robots::kinova_gen3::kModel,
+         preset_params(Preset::kPrediKCSLong), Vec::Zero(), 200};
+  c.q0 << 3.0, 0.3, -3.1, 1.5, 6.0, 0.8, -7.0;
+  c.p.seed = 15;
+  c.p.k = 5;
+  compare(c, 105);
+}
+
+// The helpers against the scalar functions they stand for.
+void test_lane_helpers(void** state) {
+  (void)state;
+  using lanes::V;
+  constexpr int W = lanes::kLanes;
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> wide(-40.0, 40.0);
+  long bad = 0;
+  for (int it = 0; it < 20000; ++it) {
+    double x[W], y[W];
+    for (int l = 0; l < W; ++l) {
+      x[l] = wide(g) * (it % 3 == 0 ? 1e-3 : 1.0);
+      y[l] = wide(g);
+    }
+    if (it % 97 == 0) x[2] = kPi;  // the range test's edges
+    if (it % 89 == 0) x[3] = -kPi;
+    const V vx = lanes::load(x), vy = lanes::load(y);
+    const V w = lanes::wrap_angle(vx), a = lanes::vabs(vx), s = lanes::vsqrt(lanes::vabs(vy));
+    const V t = lanes::vtrunc(vy), at = lanes::vatan2(vy, vx);
+    V sn, cs;
+    lanes::vsincos(vx, &sn, &cs);
+    for (int l = 0; l < W; ++l) {
+      bad += !same(w[l], wrap_angle(x[l]));
+      bad += !same(a[l], std::fabs(x[l]));
+      bad += !same(s[l], std::sqrt(std::fabs(y[l])));
+      bad += !same(t[l], static_cast<double>(static_cast<long>(y[l])));
+      bad += !same(at[l], math::atan2(y[l], x[l]));
+      double ss, cc;
+      math::sincos(x[l], &ss, &cc);
+      bad += !same(sn[l], ss) + !same(cs[l], cc);
+    }
+  }
+  std::printf("lane helpers vs scalar: %ld differing values\n", bad);
+  assert_int_equal(bad, 0);
+}
+
+// Halves<0, n> is the order Eigen's fixed-size products and norms sum in.
+void test_halves_is_eigen_order(void** state) {
+  (void)state;
+  std::mt19937_64 g(8);
+  std::normal_distribution<double> n01;
+  long bad = 0;
+  for (int it = 0; it < 20000; ++it) {
+    Eigen::Matrix<double, 6, 7> J;
+    Eigen::Matrix<double, 7, 1> z;
+    Eigen::Matrix<double, 6, 1> x;
+    for (int i = 0; i < 42; ++i) J.data()[i] = n01(g) * std::exp(3.0 * n01(g));
+    for (int i = 0; i < 7; ++i) z(i) = n01(g) * std::exp(3.0 * n01(g));
+    for (int i = 0; i < 6; ++i) x(i) = n01(g) * std::exp(3.0 * n01(g));
+    const Eigen::Matrix<double, 6, 1> Jz = J * z;
+    const Eigen::Matrix<double, 7, 1> Jtx = J.transpose() * x;
+    for (int r = 0; r < 6; ++r) {
+      double t[7];
+      for (int k = 0; k < 7; ++k) t[k] = J(r, k) * z(k);
+      bad += !same(Jz(r), lanes::Halves<0, 7>::of(t));
+    }
+    for (int k = 0; k < 7; ++k) {
+      double t[6];
+      for (int r = 0; r < 6; ++r) t[r] = J(r, k) * x(r);
+      bad += !same(Jtx(k), lanes::Halves<0, 6>::of(t));
+    }
+    double sq[6];
+    for (int i = 0; i < 6; ++i) sq[i] = x(i) * x(i);
+    bad += !same(x.squaredNorm(), lanes::Halves<0, 6>::of(sq));
+  }
+  std::printf("Halves vs Eigen: %ld differing sums\n", bad);
+  assert_int_equal(bad, 0);
+}
+
+}  // namespace
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_lane_helpers),
+      cmocka_unit_test(test_halves_is_eigen_order),
+      cmocka_unit_test(test_fetch_long_preset),
+      cmocka_unit_test(test_fetch_on_robot_and_short),
+      cmocka_unit_test(test_fetch_singular_ramps_two_batches),
+      cmocka_unit_test(test_kinova_continuous_joints),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
