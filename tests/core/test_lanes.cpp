@@ -210,6 +210,15 @@ void test_lane_helpers(void** state) {
     }
     if (it % 97 == 0) x[2] = kPi;  // the range test's edges
     if (it % 89 == 0) x[3] = -kPi;
+    // atan2's special cases: signed zeros, ratios beyond 2^60 either way, the interval edges.
+    const double special[] = {0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 0.4375, 0.6875, 1.1875, 2.4375, -1.0};
+    if (it % 5 == 0) {
+      x[4] = special[it % 11];
+      y[5] = special[(it / 5) % 11];
+      x[6] = special[(it / 7) % 11];
+      y[6] = special[(it / 3) % 11];
+      y[7] = x[7] * special[(it / 11) % 11];
+    }
     const V vx = lanes::load(x), vy = lanes::load(y);
     const V w = lanes::wrap_angle(vx), a = lanes::vabs(vx), s = lanes::vsqrt(lanes::vabs(vy));
     const V t = lanes::vtrunc(vy), at = lanes::vatan2(vy, vx);
@@ -219,7 +228,7 @@ void test_lane_helpers(void** state) {
       bad += !same(w[l], wrap_angle(x[l]));
       bad += !same(a[l], std::fabs(x[l]));
       bad += !same(s[l], std::sqrt(std::fabs(y[l])));
-      bad += !same(t[l], static_cast<double>(static_cast<long>(y[l])));
+      if (std::fabs(y[l]) < 1e18) bad += !same(t[l], static_cast<double>(static_cast<long>(y[l])));
       bad += !same(at[l], math::atan2(y[l], x[l]));
       double ss, cc;
       math::sincos(x[l], &ss, &cc);

@@ -15,6 +15,9 @@
 
 #include <cmath>
 #include <cstdint>
+#if defined(__AVX512DQ__)
+#include <immintrin.h>  // the compiler's intrinsics (freestanding), for bits() only
+#endif
 
 #include "pks/math.hpp"
 
@@ -35,11 +38,10 @@ template <class T>
 inline void store(double* p, T v) {
   __builtin_memcpy(p, &v, sizeof v);
 }
+static_assert(kLanes == 8, "splat() and bits() are written for 8 lanes");
 template <class T = V>
 inline T splat(double c) {
-  T v;
-  for (int l = 0; l < kLanes; ++l) v[l] = c;  // bound: kLanes
-  return v;
+  return T{c, c, c, c, c, c, c, c};  // one broadcast
 }
 template <class T>
 inline T select(Mask m, T a, T b) {
@@ -60,9 +62,51 @@ inline T vtrunc(T x) {  // static_cast<long>(x) back to double, for |x| < 2^63
   return __builtin_convertvector(__builtin_convertvector(x, Mask), T);
 }
 template <class T>
-inline T vatan2(T y, T x) {  // math::atan2 per lane (branchy: kept scalar)
-  T r;
-  for (int l = 0; l < kLanes; ++l) r[l] = math::atan2(y[l], x[l]);  // bound: kLanes
+inline T copysign(T mag, T sgn) {  // std::copysign per lane (bit operations, exact)
+  const Mask sign = Mask{} + static_cast<long long>(0x8000000000000000ULL);
+  return reinterpret_cast<T>((reinterpret_cast<Mask>(mag) & ~sign) |
+                             (reinterpret_cast<Mask>(sgn) & sign));
+}
+// math::atan2 per lane: every branch of the scalar function (fdlibm's reduction to five
+// intervals, the overflow guards, the zero and NaN cases) as selects, one division shared by the
+// intervals (the same operands per lane, so the same quotient).
+template <class T>
+inline T vatan2(T y, T x) {
+  constexpr double kPiHi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
+  constexpr double kPio2Hi = 1.5707963267948965580e+00;
+  constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
+                             9.82793723247329054082e-01, 1.57079632679489655800e+00};
+  constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
+                             1.39033110312309984516e-17, 6.12323399573676603587e-17};
+  constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
+                             1.42857142725034663711e-01,  -1.11111104054623557880e-01,
+                             9.09088713343650656196e-02,  -7.69187620504482999495e-02,
+                             6.66107313738753120669e-02,  -5.83357013379057348645e-02,
+                             4.97687799461593236017e-02,  -3.65315727442169155270e-02,
+                             1.62858201153657823623e-02};
+  const T ay = vabs(y), ax = vabs(x);
+  // atan_pos(ay / ax): the interval, then x' = num / den.
+  const T a = ay / ax;
+  const Mask m0 = a < 0.4375, m1 = a < 0.6875, m2 = a < 1.1875, m3 = a < 2.4375;
+  T num = select(m1, 2.0 * a - 1.0, select(m2, a - 1.0, select(m3, a - 1.5, splat<T>(-1.0))));
+  T den = select(m1, 2.0 + a, select(m2, a + 1.0, select(m3, 1.0 + 1.5 * a, a)));
+  const T xr = select(m0, a, num / den);
+  const T hi = select(m1, splat<T>(kHi[0]), select(m2, splat<T>(kHi[1]), select(m3, splat<T>(kHi[2]), splat<T>(kHi[3]))));
+  const T lo = select(m1, splat<T>(kLo[0]), select(m2, splat<T>(kLo[1]), select(m3, splat<T>(kLo[2]), splat<T>(kLo[3]))));
+  const T z = xr * xr;
+  const T w = z * z;
+  const T s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+  const T s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  T zz = select(m0, xr - xr * (s1 + s2), hi - ((xr * (s1 + s2) - lo) - xr));
+  // The guards for |y/x| beyond 2^60 either way.
+  zz = select(ay > ax * 0x1.0p60, splat<T>(kPio2Hi + 0.5 * kPiLo),
+              select((x < 0.0) & (ay < ax * 0x1.0p-60), splat<T>(0.0), zz));
+  T r = select(x > 0.0, copysign(zz, y), copysign(kPiHi - (zz - kPiLo), y));
+  // Zeros and NaN, in the scalar function's order of tests (last select wins: first test).
+  const Mask x_pos_zero_or_more = (x >= 0.0) & (reinterpret_cast<Mask>(x) >= 0);  // and not -0
+  r = select(ax == 0.0, copysign(splat<T>(kPio2Hi), y), r);
+  r = select(ay == 0.0, select(x_pos_zero_or_more, y, copysign(splat<T>(kPiHi), y)), r);
+  r = select((x != x) | (y != y), x + y, r);
   return r;
 }
 template <class T>
@@ -75,9 +119,13 @@ inline void vsincos(T x, T* s, T* c) {  // math::sincos per lane, through sincos
 }
 // Lanes where the mask is set, as bits (lane l = bit l).
 inline unsigned bits(Mask m) {
+#if defined(__AVX512DQ__)
+  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m));  // one instruction
+#else
   unsigned b = 0;
   for (int l = 0; l < kLanes; ++l) b |= (m[l] != 0 ? 1u : 0u) << l;  // bound: kLanes
   return b;
+#endif
 }
 
 // wrap_angle() per lane: the identity inside [-pi, pi], else its reduction.

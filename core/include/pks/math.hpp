@@ -75,12 +75,16 @@ inline void sincos(double x, double* s, double* c) {
 // (SSE2 on any x86-64). Arguments beyond the reduction's range take the libm fallback.
 template <int n>
 inline void sincos_n(const double* x, double* s, double* c) {
+  // The quadrant is kept as a 64-bit integer and the range test without a short-circuit, so
+  // that both loops vectorise with the doubles (an int array or || kept them scalar).
   double r[n];
-  int quad[n];
-  bool far = false;
+  long long quad[n];
+  int far = 0;
   for (int i = 0; i < n; ++i) {  // bound: n
-    far = far || !(std::fabs(x[i]) < detail::kLimit);
-    r[i] = detail::reduce(x[i], &quad[i]);
+    far |= !(std::fabs(x[i]) < detail::kLimit);
+    int q;
+    r[i] = detail::reduce(x[i], &q);
+    quad[i] = q;
   }
   for (int i = 0; i < n; ++i) {  // bound: n
     const double sr = detail::ksin(r[i]), cr = detail::kcos(r[i]);

@@ -385,6 +385,8 @@ class PrediKCS {
   void set_alive(int slot, bool v) {
     arms_[slot].alive = v;
     live_[slot] = v;
+    if constexpr (Profile::kRolloutLanes)
+      live_lanes_[slot / lanes::kLanes][slot % lanes::kLanes] = v ? -1 : 0;
   }
 
   // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared.
@@ -430,6 +432,7 @@ class PrediKCS {
   // closer arm.
   bool in_best_cell(const Vec& x) const {
     const double db = dist2(x.data(), best_target_.data());
+    if constexpr (Profile::kRolloutLanes) return !any_closer_lanes(x, db);
     int s = head_ - count_;
     if (s < 0) s += Profile::kMaxArms;
     for (int i = 0; i < count_; ++i) {  // bound: kMaxArms
@@ -437,6 +440,39 @@ class PrediKCS {
       if (++s == Profile::kMaxArms) s = 0;
     }
     return true;
+  }
+
+  // in_best_cell's scan kLanes slots at a time over the blocked copy cell_lanes_: whether an
+  // alive arm other than the best is closer to x than db. Each lane computes dist2() of its slot
+  // (the same operations, so the same bits); which slot is found first does not matter.
+  // Cost: kMaxArms / kLanes blocks of N lane differences, exits at the first closer arm.
+  bool any_closer_lanes(const Vec& x, double db) const {
+    if constexpr (Profile::kRolloutLanes) {
+      using lanes::V;
+      constexpr int W = lanes::kLanes;
+      constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as squares()
+      for (int b = 0; b < Profile::kMaxArms / W; ++b) {  // bound: kMaxArms / kLanes
+        const lanes::Mask live = lanes::load<lanes::Mask>(reinterpret_cast<const double*>(live_lanes_[b]));
+        if (lanes::bits(live) == 0u) continue;
+        V sq[N];
+        for (int j = 0; j < N; ++j) {  // bound: N joints
+          V d = x(j) - lanes::load(cell_lanes_[b][j]);
+          if (wrapped_[j]) {
+            const V k = (d * (1.0 / kTwoPi) + kMagic) - kMagic;
+            d -= k * kTwoPi;
+            d = lanes::select(d > kPi, d - kTwoPi, lanes::select(d < -kPi, d + kTwoPi, d));
+          }
+          sq[j] = d * d;
+        }
+        unsigned closer = lanes::bits(live & (lanes::Halves<0, N>::of(sq) < db));
+        if (best_slot_ >= 0 && best_slot_ / W == b) closer &= ~(1u << (best_slot_ % W));
+        if (closer != 0u) return true;
+      }
+      return false;
+    } else {
+      (void)x, (void)db;
+      return false;
+    }
   }
 
   Vec uniform_target(Rng* rng) const {
@@ -518,6 +554,9 @@ class PrediKCS {
     set_alive(slot, false);  // not visible to the window until its rollouts are done
     a.target = target;
     for (int j = 0; j < N; ++j) cell_[slot][j] = target(j);  // bound: N joints
+    if constexpr (Profile::kRolloutLanes)
+      for (int j = 0; j < N; ++j)  // bound: N joints
+        cell_lanes_[slot / lanes::kLanes][j][slot % lanes::kLanes] = target(j);
     a.t_gen = now_;
     a.n_rollouts = 0;
     a.eval_cycle = 0;
@@ -707,6 +746,14 @@ class PrediKCS {
   typename std::conditional<Profile::kRolloutLanes, Lanes, NoLanes>::type lanes_;
   double cell_[Profile::kMaxArms][N] = {};  // arms_[i].target, compact (in_best_cell)
   bool live_[Profile::kMaxArms] = {};       // arms_[i].alive
+  // The same, blocked for the lanes' scan: slot s is lane s % kLanes of block s / kLanes.
+  static constexpr int kCellBlocks = Profile::kRolloutLanes ? Profile::kMaxArms / lanes::kLanes : 1;
+  static_assert(!Profile::kRolloutLanes || Profile::kMaxArms % lanes::kLanes == 0,
+                "kMaxArms must be a multiple of the lane count");
+  double cell_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1][Profile::kRolloutLanes ? N : 1]
+                    [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
+  long long live_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1]
+                       [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
   bool wrapped_[N] = {};                    // continuous joints (distances wrapped)
   int head_ = 0, count_ = 0;
   Work work_;
