@@ -26,7 +26,8 @@ namespace lanes {
 
 constexpr int kLanes = 8;
 typedef double V __attribute__((vector_size(8 * kLanes)));
-typedef long long Mask __attribute__((vector_size(8 * kLanes)));  // all ones / all zeros per lane
+// A comparison's result: a 64-bit integer per lane, all ones or all zeros.
+typedef decltype(V{} < V{}) Mask;
 
 template <class T = V>
 inline T load(const double* p) {
@@ -63,7 +64,7 @@ inline T vtrunc(T x) {  // static_cast<long>(x) back to double, for |x| < 2^63
 }
 template <class T>
 inline T copysign(T mag, T sgn) {  // std::copysign per lane (bit operations, exact)
-  const Mask sign = Mask{} + static_cast<long long>(0x8000000000000000ULL);
+  const Mask sign = Mask{} + static_cast<std::int64_t>(0x8000000000000000ULL);
   return reinterpret_cast<T>((reinterpret_cast<Mask>(mag) & ~sign) |
                              (reinterpret_cast<Mask>(sgn) & sign));
 }

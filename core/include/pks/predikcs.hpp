@@ -752,7 +752,7 @@ class PrediKCS {
                 "kMaxArms must be a multiple of the lane count");
   double cell_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1][Profile::kRolloutLanes ? N : 1]
                     [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
-  long long live_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1]
+  std::int64_t live_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1]
                        [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
   bool wrapped_[N] = {};                    // continuous joints (distances wrapped)
   int head_ = 0, count_ = 0;

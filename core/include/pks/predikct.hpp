@@ -29,8 +29,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include <type_traits>
+
 #include "pks/chain.hpp"
 #include "pks/operator_model.hpp"
+#include "pks/rollout_lanes.hpp"
 
 namespace pks {
 
@@ -100,6 +103,13 @@ class PrediKCT {
     nodes_used_ = 1;
     cands_used_ = 0;
     for (int i = 0; i < nodes_used_; ++i) {  // bound: kMaxMc (nodes_used_ grows up to it)
+      if constexpr (Profile::kRolloutLanes) {
+        // The whole last layer at once, kLanes candidates side by side (the root stays scalar).
+        if (mc_[i].layer == p_.tree_depth - 1 && i > 0) {
+          leaves_in_lanes(i, rng);
+          break;
+        }
+      }
       begin_node(i);
       if (mc_[i].layer == p_.tree_depth - 1) {
         leaf_node(i, rng);
@@ -242,6 +252,105 @@ class PrediKCT {
         root_z_[c] = lane_.z[c];
         root_qdot_[c] = lane_.qdot[c];
       }
+    }
+  }
+
+  // leaf_node() for MC nodes first .. nodes_used_-1 (the last layer, in order), with the plant,
+  // FK+J, manipulability and reward of kLanes candidates at a time (pks/rollout_lanes.hpp's
+  // LaneOps: each lane the scalar operations). The z draws and eq. 2 stay scalar and in
+  // leaf_node's order, so the rng and every value are leaf_node's. Cost: per candidate one
+  // scalar solve and 1/kLanes of the lane work.
+  [[gnu::noinline]] void leaves_in_lanes(int first, Rng* rng) {
+    if constexpr (Profile::kRolloutLanes) {
+      const int bq = p_.branch_q;
+      int nl = 0;
+      for (int i = first; i < nodes_used_; ++i) {  // bound: kMaxMc
+        const McNode& node = mc_[i];
+        const State& s = states_[node.state];
+        const Pose ideal = apply_twist(s.pose, node.u, layer_dt_);
+        for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
+          Vec z;
+          draw_z(s, c, &z, rng);
+          const Vec6 r = node.u - s.J * z;
+          const Vec6 y = solve6(s, r);
+          const Vec qdot = z + s.J.transpose() * y;  // eq. 2
+          LeafLanes& L = leaves_;
+          for (int j = 0; j < N; ++j) {  // bound: N joints
+            L.q[j][nl] = s.q(j);
+            L.v[j][nl] = s.v(j);
+            L.v0[j][nl] = s.v(j);
+            L.qdot[j][nl] = qdot(j);
+          }
+          for (int k = 0; k < 3; ++k) L.ip[k][nl] = ideal.p(k);     // bound: 3
+          for (int k = 0; k < 9; ++k) L.iR[k][nl] = ideal.R.data()[k];  // bound: 9
+          L.cand[nl] = i * bq + c;
+          if (++nl == lanes::kLanes) {
+            flush_leaves(nl);
+            nl = 0;
+          }
+        }
+      }
+      if (nl > 0) flush_leaves(nl);
+      cands_used_ = nodes_used_ * bq;
+    } else {
+      (void)first, (void)rng;
+    }
+  }
+
+  // The lane part of leaves_in_lanes for lanes [0, nl); idle lanes repeat lane 0.
+  [[gnu::noinline]] void flush_leaves(int nl) {
+    if constexpr (Profile::kRolloutLanes) {
+      using lanes::V;
+      using Ops = LaneOps<N>;
+      constexpr int W = lanes::kLanes;
+      LeafLanes& L = leaves_;
+      for (int l = nl; l < W; ++l) {  // bound: kLanes
+        for (int j = 0; j < N; ++j) {  // bound: N joints
+          L.q[j][l] = L.q[j][0];
+          L.v[j][l] = L.v[j][0];
+          L.v0[j][l] = L.v0[j][0];
+          L.qdot[j][l] = L.qdot[j][0];
+        }
+        for (int k = 0; k < 3; ++k) L.ip[k][l] = L.ip[k][0];  // bound: 3
+        for (int k = 0; k < 9; ++k) L.iR[k][l] = L.iR[k][0];  // bound: 9
+      }
+      V qdot[N];
+      for (int j = 0; j < N; ++j) qdot[j] = lanes::load(L.qdot[j]);  // bound: N joints
+      Ops::plant(plant_, layer_dt_, qdot, L.q, L.v);
+      chain_->model()->fk_jacobian_lanes(&L.q[0][0], &L.pos[0][0], &L.R[0][0], &L.J[0][0]);
+      V J[6 * N], Lf[6][6], d[6], inv_d[6];
+      for (int i = 0; i < 6 * N; ++i) J[i] = lanes::load(L.J[i]);  // bound: 6N
+      lanes::Mask ok;
+      Ops::factor(J, lanes::splat(0.0), Lf, d, inv_d, &ok);
+      V prod = lanes::splat(1.0);
+      for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
+      const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
+      V pn[3], Rn[9], ip[3], iR[9];
+      for (int k = 0; k < 3; ++k) {  // bound: 3
+        pn[k] = lanes::load(L.pos[k]);
+        ip[k] = lanes::load(L.ip[k]);
+      }
+      for (int k = 0; k < 9; ++k) {  // bound: 9
+        Rn[k] = lanes::load(L.R[k]);
+        iR[k] = lanes::load(L.iR[k]);
+      }
+      // reward(): transition_reward's terms in its order, then the acceleration term.
+      const RewardWeights& w = p_.tree_reward;
+      const V r = w.distance * Ops::pose_sq_distance(pn, Rn, ip, iR) + w.manipulability * m +
+                  w.joint_limit * Ops::near_limit_count(*chain_, L.q, w.limit_zone);
+      V sq[N];
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        const V dv = qdot[j] - lanes::load(L.v0[j]);
+        sq[j] = dv * dv;
+      }
+      const V total = r + w.acceleration * lanes::Halves<0, N>::of(sq);
+      for (int l = 0; l < nl; ++l) {  // bound: kLanes
+        Cand& cd = cand_[L.cand[l]];
+        cd.reward = total[l];
+        cd.first_child = -1;
+      }
+    } else {
+      (void)nl;
     }
   }
 
@@ -500,6 +609,16 @@ class PrediKCT {
   Vec root_z_[Profile::kMaxBranchQ];
   Vec root_qdot_[Profile::kMaxBranchQ];
   int nodes_used_ = 0, cands_used_ = 0, states_used_ = 0;
+  // The last layer's candidates in lanes ([entry][lane]), desktop profile only.
+  struct LeafLanes {
+    double q[N][lanes::kLanes], v[N][lanes::kLanes], v0[N][lanes::kLanes];
+    double qdot[N][lanes::kLanes];
+    double ip[3][lanes::kLanes], iR[9][lanes::kLanes];  // the MC node's ideal pose
+    double pos[3][lanes::kLanes], R[9][lanes::kLanes], J[6 * N][lanes::kLanes];
+    int cand[lanes::kLanes];
+  };
+  struct NoLeafLanes {};
+  typename std::conditional<Profile::kRolloutLanes, LeafLanes, NoLeafLanes>::type leaves_;
   // Scratch.
   Pose ideal_;                     // of the MC node being expanded
   LaneScratch lane_;

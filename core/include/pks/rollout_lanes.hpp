@@ -29,12 +29,132 @@
 
 namespace pks {
 
+// The lane versions of scalar functions that both the PrediKCS rollout lanes and the PrediKCT
+// leaves use; each lane computes the scalar function's operations on its own values.
+template <int N>
+struct LaneOps {
+  static constexpr int W = lanes::kLanes;
+  using V = lanes::V;
+  using Mask = lanes::Mask;
+  static Mask all() { return Mask{} - 1; }
+
+  // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves).
+  static void factor(const V* J, V damping2, V (*L)[6], V* d, V* inv_d, Mask* ok_out) {
+    V A[6][6];
+    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+      for (int c = 0; c <= r; ++c) {  // bound: r + 1
+        V acc = lanes::splat(0.0);
+        for (int k = 0; k < N; ++k) acc += J[6 * k + r] * J[6 * k + c];  // bound: N
+        A[r][c] = acc;
+      }
+      A[r][r] += damping2;
+    }
+    Mask ok = all();
+    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
+      V dc = A[c][c];
+      for (int k = 0; k < c; ++k) dc -= L[c][k] * L[c][k] * d[k];  // bound: c
+      ok &= dc > 0.0;
+      d[c] = dc;
+      inv_d[c] = 1.0 / dc;
+      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c
+        V acc = A[r][c];
+        for (int k = 0; k < c; ++k) acc -= L[r][k] * L[c][k] * d[k];  // bound: c
+        L[r][c] = acc * inv_d[c];
+      }
+    }
+    const V zero = lanes::splat(0.0);
+    for (int r = 0; r < 6; ++r) {  // bound: 6
+      d[r] = lanes::select(ok, d[r], zero);
+      inv_d[r] = lanes::select(ok, inv_d[r], zero);
+      for (int k = 0; k < r; ++k) L[r][k] = lanes::select(ok, L[r][k], zero);  // bound: r
+    }
+    *ok_out = ok;
+  }
+
+  // plant_step_closed with every branch as a select, the integer substep counts held in
+  // doubles (exact: they are below 2^53).
+  static V ramp_sum(V v0, V vc, double ad, V m, V n) {
+    const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
+    const V full = n * v0 + sgn * ad * 0.5 * n * (n + 1.0);
+    const V part = m * v0 + sgn * ad * 0.5 * m * (m + 1.0) + (n - m) * vc;
+    return lanes::select(n <= m, full, part);
+  }
+  static void plant(const PlantLimits& P, double dt, const V* qdot, double (*q)[W], double (*v)[W]) {
+    const long n = plant_substeps(dt, P.substep);
+    const double d = dt / static_cast<double>(n);
+    const double ad = P.accel * d;
+    const V nd = lanes::splat(static_cast<double>(n));
+    const V n1 = nd + 1.0;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      const V qc = qdot[j];
+      const V vc = lanes::select(qc < -P.velocity[j], lanes::splat(-P.velocity[j]),
+                                 lanes::select(qc > P.velocity[j], lanes::splat(P.velocity[j]), qc));
+      const V v0 = lanes::load(v[j]);
+      V qj = lanes::load(q[j]);
+      const V gap = lanes::vabs(vc - v0);
+      const V md = gap / ad;
+      V m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat(0.0), md)));
+      m = lanes::select((m > 0.0) & (m * ad >= gap), m - 1.0, m);
+      m = lanes::select(m > nd, nd, m);
+      const Mask flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
+      const V r0 = lanes::vabs(v0) / ad;
+      V i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat(0.0), r0)));
+      i0 = lanes::select(i0 < r0, i0 + 1.0, i0);
+      i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
+      const V split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
+      const bool bounded = P.types[j] != JointType::kContinuous;
+      const V lo = lanes::splat(P.lower[j]), hi = lanes::splat(P.upper[j]);
+      const V rs_split = ramp_sum(v0, vc, ad, m, split);
+      qj += d * rs_split;
+      if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
+      V q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
+      if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
+      qj = lanes::select(split < nd, q2, qj);
+      if (!bounded) qj = lanes::wrap_angle(qj);
+      const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
+      lanes::store(q[j], qj);
+      lanes::store(v[j], lanes::select(nd <= m, v0 + sgn * ad * nd, vc));
+    }
+  }
+
+  // pose_sq_distance(a, b) for poses given as position and column-major rotation lanes:
+  // rotation_angle(a.R, b.R) and the position gap.
+  static V pose_sq_distance(const V* pa, const V* Ra, const V* pb, const V* Rb) {
+    V Mr[9];
+    for (int r = 0; r < 3; ++r) {  // bound: 3
+      for (int c = 0; c < 3; ++c) {  // bound: 3
+        Mr[3 * c + r] = lanes::sum3(Ra[3 * r] * Rb[3 * c], Ra[3 * r + 1] * Rb[3 * c + 1],
+                                    Ra[3 * r + 2] * Rb[3 * c + 2]);
+      }
+    }
+    const V s0 = Mr[5] - Mr[7], s1 = Mr[6] - Mr[2], s2 = Mr[1] - Mr[3];
+    const V ang = lanes::vatan2(0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2)),
+                                0.5 * (lanes::sum3(Mr[0], Mr[4], Mr[8]) - 1.0));
+    const V dp0 = pa[0] - pb[0], dp1 = pa[1] - pb[1], dp2 = pa[2] - pb[2];
+    return lanes::sum3(dp0 * dp0, dp1 * dp1, dp2 * dp2) + ang * ang;
+  }
+
+  // Chain::near_limit_count at q (lanes), as a double.
+  static V near_limit_count(const Chain<N>& chain, const double (*q)[W], double zone) {
+    const V zero = lanes::splat(0.0);
+    V count = zero;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (!chain.bounded(j)) continue;
+      const V qj = lanes::load(q[j]);
+      const Mask near = ((chain.upper()[j] - qj) < zone) | ((qj - chain.lower()[j]) < zone);
+      count = count + lanes::select(near, lanes::splat(1.0), zero);
+    }
+    return count;
+  }
+};
+
 template <int N, int MaxSteps>
 class RolloutLanes {
  public:
   static constexpr int W = lanes::kLanes;
   using V = lanes::V;
   using Mask = lanes::Mask;
+  using Ops = LaneOps<N>;
 
   struct Setup {
     const Chain<N>* chain;
@@ -105,7 +225,7 @@ class RolloutLanes {
       V cp[3], cR[9];
       for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
       for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
-      plant(S, qdot);
+      Ops::plant(S.plant, S.dt, qdot, q_, v_);
       evaluate(S);
       lanes::store(reward_out[s], reward(S, cp, cR, u));
       copy_state(s + 1);
@@ -114,8 +234,6 @@ class RolloutLanes {
 
  private:
   static V ld(const double* p) { return lanes::load(p); }
-  static Mask all() { return Mask{} - 1; }
-
   void copy_state(int s) {
     for (int j = 0; j < N; ++j) {  // bound: N joints
       for (int l = 0; l < W; ++l) {  // bound: kLanes
@@ -137,40 +255,19 @@ class RolloutLanes {
     V J[6 * N];
     for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
     Mask ok;
-    factor(J, lanes::splat(e.lambda2), L_, d_, inv_d_, &ok);
+    V L[6][6], d[6], inv_d[6];
+    Ops::factor(J, lanes::splat(e.lambda2), L, d, inv_d, &ok);
+    store_factor(L, d, inv_d);
   }
 
-  // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves).
-  static void factor(const V* J, V damping2, V (*L)[6], V* d, V* inv_d, Mask* ok_out) {
-    V A[6][6];
-    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
-      for (int c = 0; c <= r; ++c) {  // bound: r + 1
-        V acc = lanes::splat(0.0);
-        for (int k = 0; k < N; ++k) acc += J[6 * k + r] * J[6 * k + c];  // bound: N
-        A[r][c] = acc;
-      }
-      A[r][r] += damping2;
-    }
-    Mask ok = all();
-    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      V dc = A[c][c];
-      for (int k = 0; k < c; ++k) dc -= L[c][k] * L[c][k] * d[k];  // bound: c
-      ok &= dc > 0.0;
-      d[c] = dc;
-      inv_d[c] = 1.0 / dc;
-      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c
-        V acc = A[r][c];
-        for (int k = 0; k < c; ++k) acc -= L[r][k] * L[c][k] * d[k];  // bound: c
-        L[r][c] = acc * inv_d[c];
-      }
-    }
-    const V zero = lanes::splat(0.0);
+  // The factor is kept as doubles, not vectors: vector members would raise the state's
+  // alignment to 64 bytes (the C ABI's PKS_CONTROLLER_ALIGN).
+  void store_factor(const V (*L)[6], const V* d, const V* inv_d) {
     for (int r = 0; r < 6; ++r) {  // bound: 6
-      d[r] = lanes::select(ok, d[r], zero);
-      inv_d[r] = lanes::select(ok, inv_d[r], zero);
-      for (int k = 0; k < r; ++k) L[r][k] = lanes::select(ok, L[r][k], zero);  // bound: r
+      lanes::store(d_[r], d[r]);
+      lanes::store(inv_d_[r], inv_d[r]);
+      for (int k = 0; k < r; ++k) lanes::store(L_[r][k], L[r][k]);  // bound: r
     }
-    *ok_out = ok;
   }
 
   // PseudoInverse::solve6.
@@ -178,12 +275,12 @@ class RolloutLanes {
     V y[6];
     for (int r = 0; r < 6; ++r) {  // bound: 6
       V acc = b[r];
-      for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
+      for (int k = 0; k < r; ++k) acc -= ld(L_[r][k]) * y[k];  // bound: r
       y[r] = acc;
     }
     for (int r = 5; r >= 0; --r) {  // bound: 6
-      V acc = y[r] * inv_d_[r];
-      for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x[k];  // bound: 5 - r
+      V acc = y[r] * ld(inv_d_[r]);
+      for (int k = r + 1; k < 6; ++k) acc -= ld(L_[k][r]) * x[k];  // bound: 5 - r
       x[r] = acc;
     }
   }
@@ -258,76 +355,31 @@ class RolloutLanes {
     }
   }
 
-  // plant_step_closed with every branch as a select, the integer substep counts held in
-  // doubles (exact: they are below 2^53).
-  static V ramp_sum(V v0, V vc, double ad, V m, V n) {
-    const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
-    const V full = n * v0 + sgn * ad * 0.5 * n * (n + 1.0);
-    const V part = m * v0 + sgn * ad * 0.5 * m * (m + 1.0) + (n - m) * vc;
-    return lanes::select(n <= m, full, part);
-  }
-  void plant(const Setup& S, const V* qdot) {
-    const PlantLimits& P = S.plant;
-    const long n = plant_substeps(S.dt, P.substep);
-    const double d = S.dt / static_cast<double>(n);
-    const double ad = P.accel * d;
-    const V nd = lanes::splat(static_cast<double>(n));
-    const V n1 = nd + 1.0;
-    for (int j = 0; j < N; ++j) {  // bound: N joints
-      const V qc = qdot[j];
-      const V vc = lanes::select(qc < -P.velocity[j], lanes::splat(-P.velocity[j]),
-                                 lanes::select(qc > P.velocity[j], lanes::splat(P.velocity[j]), qc));
-      const V v0 = ld(v_[j]);
-      V qj = ld(q_[j]);
-      const V gap = lanes::vabs(vc - v0);
-      const V md = gap / ad;
-      V m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat(0.0), md)));
-      m = lanes::select((m > 0.0) & (m * ad >= gap), m - 1.0, m);
-      m = lanes::select(m > nd, nd, m);
-      const Mask flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
-      const V r0 = lanes::vabs(v0) / ad;
-      V i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat(0.0), r0)));
-      i0 = lanes::select(i0 < r0, i0 + 1.0, i0);
-      i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
-      const V split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
-      const bool bounded = P.types[j] != JointType::kContinuous;
-      const V lo = lanes::splat(P.lower[j]), hi = lanes::splat(P.upper[j]);
-      const V rs_split = ramp_sum(v0, vc, ad, m, split);
-      qj += d * rs_split;
-      if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
-      V q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
-      if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
-      qj = lanes::select(split < nd, q2, qj);
-      if (!bounded) qj = lanes::wrap_angle(qj);
-      const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
-      lanes::store(q_[j], qj);
-      lanes::store(v_[j], lanes::select(nd <= m, v0 + sgn * ad * nd, vc));
-    }
-  }
-
   // Chain::evaluate at the new state.
   void evaluate(const Setup& S) {
     S.chain->model()->fk_jacobian_lanes(&q_[0][0], &pos_[0][0], &R_[0][0], &J_[0][0]);
     V J[6 * N];
     for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
     Mask ok;
-    factor(J, lanes::splat(0.0), L_, d_, inv_d_, &ok);
+    V L[6][6], d[6], inv_d[6];
+    Ops::factor(J, lanes::splat(0.0), L, d, inv_d, &ok);
     V prod = lanes::splat(1.0);
-    for (int c = 0; c < 6; ++c) prod *= d_[c];  // bound: 6
+    for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
     const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
     lanes::store(m_, m);
-    if (!(S.damping_max > 0.0)) return;
-    const Mask need = ~(m >= S.damping_m0);
-    if (lanes::bits(need) == 0u) return;
-    const V r = S.damping_m0 > 0.0 ? 1.0 - m / S.damping_m0 : lanes::splat(1.0);
-    const V lambda2 = lanes::select(need, S.damping_max * S.damping_max * r * r, lanes::splat(0.0));
-    V L2[6][6], d2[6], inv2[6];
-    factor(J, lambda2, L2, d2, inv2, &ok);
-    for (int c = 0; c < 6; ++c) {  // bound: 6
-      d_[c] = lanes::select(need, d2[c], d_[c]);
-      inv_d_[c] = lanes::select(need, inv2[c], inv_d_[c]);
-      for (int k = 0; k < c; ++k) L_[c][k] = lanes::select(need, L2[c][k], L_[c][k]);  // bound: c
+    const Mask need = S.damping_max > 0.0 ? ~(m >= S.damping_m0) : Mask{};
+    if (lanes::bits(need) != 0u) {
+      const V r = S.damping_m0 > 0.0 ? 1.0 - m / S.damping_m0 : lanes::splat(1.0);
+      const V lambda2 = lanes::select(need, S.damping_max * S.damping_max * r * r, lanes::splat(0.0));
+      V L2[6][6], d2[6], inv2[6];
+      Ops::factor(J, lambda2, L2, d2, inv2, &ok);
+      for (int c = 0; c < 6; ++c) {  // bound: 6
+        d[c] = lanes::select(need, d2[c], d[c]);
+        inv_d[c] = lanes::select(need, inv2[c], inv_d[c]);
+        for (int k = 0; k < c; ++k) L[c][k] = lanes::select(need, L2[c][k], L[c][k]);  // bound: c
+      }
     }
+    store_factor(L, d, inv_d);
   }
 
   // transition_reward: from the pose before the step (cp, cR), the command u, and the new state.
@@ -363,37 +415,20 @@ class RolloutLanes {
                                     E[6 + r] * cR[3 * c + 2]);
       }
     }
-    // pose_sq_distance(new pose, ideal): rotation_angle(new R, ideal R) and the position gap.
-    V nR[9], Mr[9];
-    for (int i = 0; i < 9; ++i) nR[i] = ld(R_[i]);  // bound: 9
-    for (int r = 0; r < 3; ++r) {  // bound: 3
-      for (int c = 0; c < 3; ++c) {  // bound: 3
-        Mr[3 * c + r] = lanes::sum3(nR[3 * r] * iR[3 * c], nR[3 * r + 1] * iR[3 * c + 1],
-                                    nR[3 * r + 2] * iR[3 * c + 2]);
-      }
-    }
-    const V s0 = Mr[5] - Mr[7], s1 = Mr[6] - Mr[2], s2 = Mr[1] - Mr[3];
-    const V ang = lanes::vatan2(0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2)),
-                                0.5 * (lanes::sum3(Mr[0], Mr[4], Mr[8]) - 1.0));
-    const V dp0 = ld(pos_[0]) - ip[0], dp1 = ld(pos_[1]) - ip[1], dp2 = ld(pos_[2]) - ip[2];
-    const V psd = lanes::sum3(dp0 * dp0, dp1 * dp1, dp2 * dp2) + ang * ang;
-    // Chain::near_limit_count at the new q.
-    const double* lower = S.chain->lower();
-    const double* upper = S.chain->upper();
-    V count = zero;
-    for (int j = 0; j < N; ++j) {  // bound: N joints
-      if (!S.chain->bounded(j)) continue;
-      const V qj = ld(q_[j]);
-      const Mask near = ((upper[j] - qj) < S.reward.limit_zone) | ((qj - lower[j]) < S.reward.limit_zone);
-      count = count + lanes::select(near, lanes::splat(1.0), zero);
-    }
+    V pn[3], nR[9];
+    for (int i = 0; i < 3; ++i) pn[i] = ld(pos_[i]);  // bound: 3
+    for (int i = 0; i < 9; ++i) nR[i] = ld(R_[i]);    // bound: 9
+    const V psd = Ops::pose_sq_distance(pn, nR, ip, iR);
+    const V count = Ops::near_limit_count(*S.chain, q_, S.reward.limit_zone);
     return S.reward.distance * psd + S.reward.manipulability * ld(m_) + S.reward.joint_limit * count;
   }
 
-  // Lane state, [entry][lane].
+  // Lane state, [entry][lane]. Public like the outputs above only because the C ABI needs the
+  // controller state standard-layout (one access level for all data members).
+ public:
   double q_[N][W], v_[N][W];
   double pos_[3][W], R_[9][W], J_[6 * N][W], m_[W];
-  V L_[6][6], d_[6], inv_d_[6];
+  double L_[6][6][W], d_[6][W], inv_d_[6][W];
   double gp_[3][W], gR_[9][W];  // each lane's goal pose
 };
 
