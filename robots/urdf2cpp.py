@@ -590,13 +590,15 @@ def generate(urdf_path, root, tip, name, source_label):
            _function('void jacobian(const double* q, double* J)', code, jac_out, ['q', 'J']), '\n',
            _function('void fk_jacobian(const double* q, double* pos, double* rot, double* J)', code,
                      pose_out + jac_out, ['q', 'pos', 'rot', 'J']), '\n',
+           '#if PKS_HAS_LANES\n',
            _lanes_function('void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J)',
-                           code, pose_out + jac_out, ['q', 'pos', 'rot', 'J']), '\n',
+                           code, pose_out + jac_out, ['q', 'pos', 'rot', 'J']),
+           '#endif\n\n',
            # constexpr: constant-initialised, so the model is plain read-only data (flash).
            'constexpr ::pks::RobotModel kModel = {\n'
            '    %s,\n    %s,\n    %s,\n    %s,\n'
            '    kDof,\n    kJointNames,\n    kJointTypes,\n    kLower,\n    kUpper,\n    kVelocity,\n'
-           '    &fk,\n    &jacobian,\n    &fk_jacobian,\n    &fk_jacobian_lanes,\n};\n\n'
+           '    &fk,\n    &jacobian,\n    &fk_jacobian,\n#if PKS_HAS_LANES\n    &fk_jacobian_lanes,\n#else\n    nullptr,\n#endif\n};\n\n'
            % (_c_string(name), _c_string(source_label), _c_string(root), _c_string(tip)),
            ns_close]
     return header, ''.join(src)

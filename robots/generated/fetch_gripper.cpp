@@ -392,6 +392,7 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   J[41] = g5_20;
 }
 
+#if PKS_HAS_LANES
 void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   double sn[kDof * ::pks::lanes::kLanes], cs[kDof * ::pks::lanes::kLanes];
   ::pks::math::sincos_n<kDof * ::pks::lanes::kLanes>(q, sn, cs);
@@ -537,6 +538,7 @@ void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   ::pks::lanes::store(J + 40 * ::pks::lanes::kLanes, g5_10);
   ::pks::lanes::store(J + 41 * ::pks::lanes::kLanes, g5_20);
 }
+#endif
 
 constexpr ::pks::RobotModel kModel = {
     "fetch_gripper",
@@ -552,7 +554,11 @@ constexpr ::pks::RobotModel kModel = {
     &fk,
     &jacobian,
     &fk_jacobian,
+#if PKS_HAS_LANES
     &fk_jacobian_lanes,
+#else
+    nullptr,
+#endif
 };
 
 }  // namespace fetch_gripper

@@ -383,6 +383,7 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   J[41] = g5_20;
 }
 
+#if PKS_HAS_LANES
 void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   double sn[kDof * ::pks::lanes::kLanes], cs[kDof * ::pks::lanes::kLanes];
   ::pks::math::sincos_n<kDof * ::pks::lanes::kLanes>(q, sn, cs);
@@ -525,6 +526,7 @@ void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   ::pks::lanes::store(J + 40 * ::pks::lanes::kLanes, g5_10);
   ::pks::lanes::store(J + 41 * ::pks::lanes::kLanes, g5_20);
 }
+#endif
 
 constexpr ::pks::RobotModel kModel = {
     "fetch_wrist",
@@ -540,7 +542,11 @@ constexpr ::pks::RobotModel kModel = {
     &fk,
     &jacobian,
     &fk_jacobian,
+#if PKS_HAS_LANES
     &fk_jacobian_lanes,
+#else
+    nullptr,
+#endif
 };
 
 }  // namespace fetch_wrist

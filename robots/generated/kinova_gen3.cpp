@@ -539,6 +539,7 @@ void fk_jacobian(const double* q, double* pos, double* rot, double* J) {
   J[41] = r6_22;
 }
 
+#if PKS_HAS_LANES
 void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   double sn[kDof * ::pks::lanes::kLanes], cs[kDof * ::pks::lanes::kLanes];
   ::pks::math::sincos_n<kDof * ::pks::lanes::kLanes>(q, sn, cs);
@@ -736,6 +737,7 @@ void fk_jacobian_lanes(const double* q, double* pos, double* rot, double* J) {
   ::pks::lanes::store(J + 40 * ::pks::lanes::kLanes, r6_12);
   ::pks::lanes::store(J + 41 * ::pks::lanes::kLanes, r6_22);
 }
+#endif
 
 constexpr ::pks::RobotModel kModel = {
     "kinova_gen3",
@@ -751,7 +753,11 @@ constexpr ::pks::RobotModel kModel = {
     &fk,
     &jacobian,
     &fk_jacobian,
+#if PKS_HAS_LANES
     &fk_jacobian_lanes,
+#else
+    nullptr,
+#endif
 };
 
 }  // namespace kinova_gen3

@@ -21,9 +21,19 @@
 
 #include "pks/math.hpp"
 
+// Lanes are compiled only for targets with vector registers wide enough to pay: on a Cortex-M
+// the 8 lanes would be 8 scalar copies of the code (flash) for nothing. Elsewhere everything
+// takes the one-rollout-at-a-time path, with the same results.
+#if defined(__x86_64__) || defined(__aarch64__) || defined(PKS_FORCE_LANES)
+#define PKS_HAS_LANES 1
+#else
+#define PKS_HAS_LANES 0
+#endif
+
 namespace pks {
 namespace lanes {
 
+constexpr bool kAvailable = PKS_HAS_LANES != 0;
 constexpr int kLanes = 8;
 typedef double V __attribute__((vector_size(8 * kLanes)));
 // A comparison's result: a 64-bit integer per lane, all ones or all zeros.

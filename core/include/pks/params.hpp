@@ -2,6 +2,8 @@
 // presets of the paper and of the authors' on-robot code.
 #pragma once
 
+#include "pks/lanes.hpp"
+
 #include <cstdint>
 
 namespace pks {
@@ -19,7 +21,8 @@ struct ProfileDesktop {
   static constexpr int kMaxTreeDepth = 4;   // PrediKCT motion-candidate layers
   static constexpr int kMaxBranchQ = 3;     // PrediKCT |Q|
   static constexpr int kMaxBranchU = 2;     // PrediKCT |U|
-  static constexpr bool kRolloutLanes = true;  // rollouts in lockstep lanes (pks/rollout_lanes.hpp)
+  // Rollouts in lockstep lanes (pks/rollout_lanes.hpp) where the target has vectors.
+  static constexpr bool kRolloutLanes = lanes::kAvailable;
   static constexpr const char* kName = "desktop";
 };
 
