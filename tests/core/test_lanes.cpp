@@ -221,14 +221,16 @@ void test_lane_helpers(void** state) {
     }
     const V vx = lanes::load(x), vy = lanes::load(y);
     const V w = lanes::wrap_angle(vx), a = lanes::vabs(vx), s = lanes::vsqrt(lanes::vabs(vy));
-    const V t = lanes::vtrunc(vy), at = lanes::vatan2(vy, vx);
+    double yt[W];  // vtrunc's domain: |x| < 2^63 (the plant never passes more)
+    for (int l = 0; l < W; ++l) yt[l] = std::fabs(y[l]) < 1e18 ? y[l] : 0.5;
+    const V t = lanes::vtrunc(lanes::load(yt)), at = lanes::vatan2(vy, vx);
     V sn, cs;
     lanes::vsincos(vx, &sn, &cs);
     for (int l = 0; l < W; ++l) {
       bad += !same(w[l], wrap_angle(x[l]));
       bad += !same(a[l], std::fabs(x[l]));
       bad += !same(s[l], std::sqrt(std::fabs(y[l])));
-      if (std::fabs(y[l]) < 1e18) bad += !same(t[l], static_cast<double>(static_cast<long>(y[l])));
+      bad += !same(t[l], static_cast<double>(static_cast<long>(yt[l])));
       bad += !same(at[l], math::atan2(y[l], x[l]));
       double ss, cc;
       math::sincos(x[l], &ss, &cc);

@@ -30,25 +30,6 @@ struct SearchStats {
   std::uint64_t lane_settles = 0;  // batches ended early by a new cycle or a reset
 };
 
-namespace predikcs_detail {
-
-// x[Start] + ... + x[Start + Length - 1] summed as Eigen sums a fixed-size vector without
-// vectorization (redux_novec_unroller: the first Length/2 terms, plus the rest, recursively),
-// unrolled at compile time (no run-time recursion). Length >= 1.
-template <int Start, int Length>
-struct PairwiseSum {
-  static double of(const double* x) {
-    return PairwiseSum<Start, Length / 2>::of(x) +
-           PairwiseSum<Start + Length / 2, Length - Length / 2>::of(x);
-  }
-};
-template <int Start>
-struct PairwiseSum<Start, 1> {
-  static double of(const double* x) { return x[Start]; }
-};
-
-}  // namespace predikcs_detail
-
 template <class Profile>
 class PrediKCS {
  public:
@@ -393,13 +374,13 @@ class PrediKCS {
   // Continuous joints take wrap_angle()'s reduction without its range test (a branch the scan
   // of the window would mispredict about half the time): inside [-pi, pi] the reduction returns
   // d itself or, at +-pi, -+pi, so the square is wrap_angle's. The squares are summed in the
-  // order of Eigen's fixed-size squaredNorm() (pairwise halves, predikcs_detail::PairwiseSum),
+  // order of Eigen's fixed-size squaredNorm() (pairwise halves, lanes::Halves),
   // so the result is Chain::difference(a, b).squaredNorm() bit for bit
   // (tests/core/test_controllers.cpp). Cost: N differences.
   double dist2(const double* a, const double* b) const {
     double sq[N];
     squares(a, b, 0, N, sq);
-    return predikcs_detail::PairwiseSum<0, N>::of(sq);
+    return lanes::Halves<0, N>::of(sq);
   }
   void squares(const double* a, const double* b, int j0, int j1, double* sq) const {
     constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as wrap_angle()
@@ -420,10 +401,10 @@ class PrediKCS {
     constexpr int kHalf = N / 2;
     double sq[N];
     squares(a, b, 0, kHalf, sq);
-    const double first = predikcs_detail::PairwiseSum<0, kHalf>::of(sq);
+    const double first = lanes::Halves<0, kHalf>::of(sq);
     if (!(first < bound)) return false;
     squares(a, b, kHalf, N, sq);
-    return first + predikcs_detail::PairwiseSum<kHalf, N - kHalf>::of(sq) < bound;
+    return first + lanes::Halves<kHalf, N - kHalf>::of(sq) < bound;
   }
 
   // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive
