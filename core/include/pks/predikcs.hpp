@@ -110,6 +110,8 @@ class PrediKCS {
     const int draws = work_.step == 0 ? 0 : 1 + 6 * work_.step;
     for (int i = 0; i < draws; ++i) rng->next_u64();  // bound: 1 + 6 kMaxSteps
     if (work_.step == 0) return;
+    // The batch's first rollout, midway: its steps so far into the arm, then scalar code on.
+    lanes_out(work_.rollout, work_.step);
     lanes_state(work_.step, l, &work_.q, &work_.v);
     work_.goal = arms_[work_.slot].r[work_.rollout].goal;
     work_.cur = 0;
@@ -554,8 +556,11 @@ class PrediKCS {
   // rollout lanes, the first step of a rollout computes it and the next kLanes - 1 rollouts
   // whole, side by side (one unit); their steps are then units that only count.
   void rollout_step(Rng* rng) {
-    if (work_.step == 0 && !in_lanes(work_.rollout) && lanes_usable()) run_lanes(rng);
+    if (work_.step == 0 && !in_lanes(work_.rollout) && lanes_usable()) start_lanes(rng);
     if (in_lanes(work_.rollout)) {
+      // The batch's first rollout steps all lanes, one lockstep step per unit (so a unit stays
+      // one step's cost); the batch's other rollouts are then complete and only counted.
+      if (batch_.steps_done < sz_.steps) step_lanes();
       finish_step();
       if (!in_lanes(work_.rollout)) batch_.active = false;
       return;
@@ -623,10 +628,31 @@ class PrediKCS {
       (void)s, (void)l, (void)q, (void)v;
     }
   }
-  // Rollouts work_.rollout .. +kLanes-1 (at most k) of the arm in progress, side by side. The
-  // rng is drawn in the scalar search's order: each rollout's goal, then its steps' normals.
-  // Cost: L lane steps and (1 + 6 L) draws per lane.
-  void run_lanes(Rng* rng) {
+  // One lockstep step of the batch; after the last, every lane's rollout into the arm.
+  void step_lanes() {
+    if constexpr (Profile::kRolloutLanes) {
+      lanes_.step(batch_.steps_done);
+      if (++batch_.steps_done < sz_.steps) return;
+      for (int r = batch_.r0; r < batch_.r1; ++r) lanes_out(r, sz_.steps);  // bound: kLanes
+    }
+  }
+  // Rollout r's lane outputs for its first `steps` steps: the rewards and the stored states.
+  void lanes_out(int r, int steps) {
+    if constexpr (Profile::kRolloutLanes) {
+      const int l = r - batch_.r0;
+      Rollout& ro = arms_[work_.slot].r[r];
+      for (int st = 0; st < steps; ++st) ro.reward[st] = lanes_.reward_out[st][l];  // bound: kMaxSteps
+      const int states = steps + 1 < sz_.align_states ? steps + 1 : sz_.align_states;
+      for (int st = 0; st < states; ++st)  // bound: kMaxAlignStates
+        for (int j = 0; j < N; ++j) ro.q[st][j] = static_cast<float>(lanes_.q_hist[st][j][l]);  // bound: N
+    } else {
+      (void)r, (void)steps;
+    }
+  }
+  // Starts rollouts work_.rollout .. +kLanes-1 (at most k) of the arm in progress side by
+  // side. The rng is drawn in the scalar search's order: each rollout's goal, then its steps'
+  // normals. Cost: (1 + 6 L) draws per lane and one factorization in lanes.
+  void start_lanes(Rng* rng) {
     if constexpr (Profile::kRolloutLanes) {
       constexpr int W = lanes::kLanes;
       Arm& a = arms_[work_.slot];
@@ -664,18 +690,12 @@ class PrediKCS {
         for (int i = 0; i < draws; ++i) bits[i] = rng->next_u64();  // bound: 6 kMaxSteps
         lanes_.set_normals(l, bits, draws);
       }
-      lanes_.run(S);
+      lanes_.begin(S);
       ++stats_.lane_batches;
-      for (int r = r0; r < r1; ++r) {  // bound: kLanes
-        const int l = r - r0;
-        Rollout& ro = a.r[r];
-        for (int st = 0; st < sz_.steps; ++st) ro.reward[st] = lanes_.reward_out[st][l];  // bound: kMaxSteps
-        for (int st = 0; st < sz_.align_states; ++st)  // bound: kMaxAlignStates
-          for (int j = 0; j < N; ++j) ro.q[st][j] = static_cast<float>(lanes_.q_hist[st][j][l]);  // bound: N
-      }
       batch_.active = true;
       batch_.r0 = r0;
       batch_.r1 = r1;
+      batch_.steps_done = 0;
     } else {
       (void)rng;
     }
@@ -719,6 +739,7 @@ class PrediKCS {
   struct Batch {
     bool active = false;
     int r0 = 0, r1 = 0;  // rollouts [r0, r1) of the arm in progress
+    int steps_done = 0;  // lockstep steps computed (during rollout r0: its step count)
     Rng start[lanes::kLanes];
   };
   struct NoLanes {};

@@ -200,8 +200,10 @@ class RolloutLanes {
     for (; f < count; ++f) out[f * W + l] = Rng::normal_from_bits(bits[f]);  // bound: kLanes - 1
   }
 
-  // Runs S.steps steps of every lane. Cost: S.steps lane steps.
-  void run(const Setup& S) {
+  // Starts the lanes at S (kept: step() uses it; its pointers must stay valid until the last
+  // step). Cost: one factorization in lanes.
+  void begin(const Setup& S) {
+    S_ = S;
     for (int j = 0; j < N; ++j) {  // bound: N joints
       for (int l = 0; l < W; ++l) {  // bound: kLanes
         q_[j][l] = S.q0[j];
@@ -216,20 +218,30 @@ class RolloutLanes {
       for (int l = 0; l < W; ++l) gR_[i][l] = S.goal[l]->R.data()[i];  // bound: kLanes
     }
     copy_state(0);
-    for (int s = 0; s < S.steps; ++s) {  // bound: steps <= MaxSteps
-      V u[6];
-      command(S, s, u);
-      V qdot[N];
-      joint_command(S, u, qdot);
-      // The current pose is needed by the reward after the state moves on.
-      V cp[3], cR[9];
-      for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
-      for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
-      Ops::plant(S.plant, S.dt, qdot, q_, v_);
-      evaluate(S);
-      lanes::store(reward_out[s], reward(S, cp, cR, u));
-      copy_state(s + 1);
-    }
+  }
+
+  // Step s (0, 1, ... in order) of every lane: reward_out[s] and the state hist[s + 1].
+  // Cost: one lane step.
+  void step(int s) {
+    const Setup& S = S_;
+    V u[6];
+    command(S, s, u);
+    V qdot[N];
+    joint_command(S, u, qdot);
+    // The current pose is needed by the reward after the state moves on.
+    V cp[3], cR[9];
+    for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
+    for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
+    Ops::plant(S.plant, S.dt, qdot, q_, v_);
+    evaluate(S);
+    lanes::store(reward_out[s], reward(S, cp, cR, u));
+    copy_state(s + 1);
+  }
+
+  // All S.steps steps. Cost: S.steps lane steps.
+  void run(const Setup& S) {
+    begin(S);
+    for (int s = 0; s < S.steps; ++s) step(s);  // bound: steps <= MaxSteps
   }
 
  private:
@@ -430,6 +442,7 @@ class RolloutLanes {
   double pos_[3][W], R_[9][W], J_[6 * N][W], m_[W];
   double L_[6][6][W], d_[6][W], inv_d_[6][W];
   double gp_[3][W], gR_[9][W];  // each lane's goal pose
+  Setup S_;
 };
 
 }  // namespace pks
