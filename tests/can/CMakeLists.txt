@@ -35,6 +35,7 @@ if(TARGET pks_port_socketcan)
     add_test(NAME can_kernel
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-can-kernel-tests.sh --build ${CMAKE_BINARY_DIR}
                      --source ${CMAKE_SOURCE_DIR} --shared ${PKS_SHARED_DIR})
-    set_tests_properties(can_kernel PROPERTIES LABELS "can;kernel;no-asan" TIMEOUT 200 RUN_SERIAL TRUE)
+    # TIMEOUT: qemu gets 170 s; a -march=native build first makes portable guest programs.
+    set_tests_properties(can_kernel PROPERTIES LABELS "can;kernel;no-asan" TIMEOUT 600 RUN_SERIAL TRUE)
   endif()
 endif()

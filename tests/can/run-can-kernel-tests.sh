@@ -74,6 +74,23 @@ if [[ $mode == auto ]]; then
 fi
 log "path: $mode ($( [[ $mode == host ]] && echo "this kernel has vcan" || echo "booting a Debian kernel under qemu"))"
 
+# A build for this CPU (PKS_NATIVE, -march=native: AVX-512 here) runs instructions that qemu's
+# TCG does not emulate. The guest then gets the same programs from a portable build of the same
+# source (PKS_NATIVE=OFF; the results are the same bits, docs/design.md).
+if [[ $mode == qemu ]] && grep -q '^PKS_NATIVE:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null; then
+  portable="$build/can-portable"
+  targets=(test_socketcan pks-can-drive-sim pks-can-frame)
+  [[ -x "$build/bin/pks-can-teleop" ]] && targets+=(pks-can-teleop)
+  log "guest programs: portable build in $portable (${targets[*]})"
+  if ! { cmake -S "$source_dir" -B "$portable" -DCMAKE_BUILD_TYPE=Release -DPKS_NATIVE=OFF \
+           -DPKS_BUILD_BENCH=OFF -DPKS_SHARED_DIR="$shared" &&
+         cmake --build "$portable" -j"$(nproc)" --target "${targets[@]}"; } > "$out/portable-build.log" 2>&1; then
+    log "portable build failed: $out/portable-build.log"; tail -20 "$out/portable-build.log"; exit 1
+  fi
+  programs=("$portable/tests/test_socketcan" "$portable/bin/pks-can-drive-sim" "$portable/bin/pks-can-frame")
+  [[ -x "$build/bin/pks-can-teleop" ]] && programs+=("$portable/bin/pks-can-teleop")
+fi
+
 run_checks() {
   # Decodes every capture the scenarios left, with the checks they asked for (*.check files:
   # one line of pks_can_decode.py check options).

@@ -272,16 +272,15 @@ class PrediKCT {
         for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
           Vec z;
           draw_z(s, c, &z, rng);
-          const Vec6 r = node.u - s.J * z;
-          const Vec6 y = solve6(s, r);
-          const Vec qdot = z + s.J.transpose() * y;  // eq. 2
           LeafLanes& L = leaves_;
           for (int j = 0; j < N; ++j) {  // bound: N joints
             L.q[j][nl] = s.q(j);
             L.v[j][nl] = s.v(j);
             L.v0[j][nl] = s.v(j);
-            L.qdot[j][nl] = qdot(j);
+            L.z[j][nl] = z(j);
           }
+          for (int k = 0; k < 6; ++k) L.u[k][nl] = node.u(k);  // bound: 6
+          L.state[nl] = node.state;
           for (int k = 0; k < 3; ++k) L.ip[k][nl] = ideal.p(k);     // bound: 3
           for (int k = 0; k < 9; ++k) L.iR[k][nl] = ideal.R.data()[k];  // bound: 9
           L.cand[nl] = i * bq + c;
@@ -310,13 +309,52 @@ class PrediKCT {
           L.q[j][l] = L.q[j][0];
           L.v[j][l] = L.v[j][0];
           L.v0[j][l] = L.v0[j][0];
-          L.qdot[j][l] = L.qdot[j][0];
         }
         for (int k = 0; k < 3; ++k) L.ip[k][l] = L.ip[k][0];  // bound: 3
         for (int k = 0; k < 9; ++k) L.iR[k][l] = L.iR[k][0];  // bound: 9
+        for (int j = 0; j < N; ++j) L.z[j][l] = L.z[j][0];  // bound: N joints
+        for (int k = 0; k < 6; ++k) L.u[k][l] = L.u[k][0];  // bound: 6
+        L.state[l] = L.state[0];
+      }
+      // eq. 2 as move() computes it, z + J^T A^-1 (u - J z), with each lane's state's J and
+      // factor (gathered).
+      double g[6 * N + 21 + 6][W];  // J, the strictly lower L (row by row), inv_d
+      for (int l = 0; l < W; ++l) {  // bound: kLanes
+        const State& s = states_[L.state[l]];
+        for (int i = 0; i < 6 * N; ++i) g[i][l] = s.J.data()[i];  // bound: 6N
+        int e = 6 * N;
+        for (int r = 0; r < 6; ++r)  // bound: 6
+          for (int k = 0; k < r; ++k) g[e++][l] = s.L[r][k];  // bound: r
+        for (int r = 0; r < 6; ++r) g[6 * N + 15 + r][l] = s.inv_d[r];  // bound: 6
+      }
+      V Js[6 * N], Ls[6][6], inv_ds[6], z[N];
+      for (int i = 0; i < 6 * N; ++i) Js[i] = lanes::load(g[i]);  // bound: 6N
+      {
+        int e = 6 * N;
+        for (int r = 0; r < 6; ++r)  // bound: 6
+          for (int k = 0; k < r; ++k) Ls[r][k] = lanes::load(g[e++]);  // bound: r
+      }
+      for (int r = 0; r < 6; ++r) inv_ds[r] = lanes::load(g[6 * N + 15 + r]);  // bound: 6
+      for (int j = 0; j < N; ++j) z[j] = lanes::load(L.z[j]);  // bound: N joints
+      V y[6], x[6];
+      for (int r = 0; r < 6; ++r) {  // bound: 6 rows: forward substitution on u - J z
+        V t[N];
+        for (int k = 0; k < N; ++k) t[k] = Js[6 * k + r] * z[k];  // bound: N
+        V acc = lanes::load(L.u[r]) - lanes::Halves<0, N>::of(t);
+        for (int k = 0; k < r; ++k) acc -= Ls[r][k] * y[k];  // bound: r
+        y[r] = acc;
+      }
+      for (int r = 5; r >= 0; --r) {  // bound: 6
+        V acc = y[r] * inv_ds[r];
+        for (int k = r + 1; k < 6; ++k) acc -= Ls[k][r] * x[k];  // bound: 5 - r
+        x[r] = acc;
       }
       V qdot[N];
-      for (int j = 0; j < N; ++j) qdot[j] = lanes::load(L.qdot[j]);  // bound: N joints
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        V t[6];
+        for (int r = 0; r < 6; ++r) t[r] = Js[6 * j + r] * x[r];  // bound: 6
+        qdot[j] = z[j] + lanes::Halves<0, 6>::of(t);
+      }
       Ops::plant(plant_, layer_dt_, qdot, L.q, L.v);
       chain_->model()->fk_jacobian_lanes(&L.q[0][0], &L.pos[0][0], &L.R[0][0], &L.J[0][0]);
       V J[6 * N], Lf[6][6], d[6], inv_d[6];
@@ -358,6 +396,19 @@ class PrediKCT {
   [[gnu::noinline]] void draw_z(const State& s, int c, Vec* z, Rng* rng) const {
     if (c == 0) {
       *z = s.z;
+      return;
+    }
+    if constexpr (Profile::kRolloutLanes) {
+      // The same N draws in the same order, the normals side by side (LaneOps::normals).
+      std::uint64_t bits[N];
+      double n[N];
+      for (int j = 0; j < N; ++j) bits[j] = rng->next_u64();  // bound: N joints
+      LaneOps<N>::normals(bits, N, n, 1);
+      for (int j = 0; j < N; ++j) {  // bound: N joints (eqs. 3-4)
+        const double mean = 0.5 * (s.z(j) + s.grad(j));
+        const double d = s.z(j) - s.grad(j);
+        (*z)(j) = mean + std::sqrt(0.5 * d * d) * n[j];
+      }
       return;
     }
     for (int j = 0; j < N; ++j) {  // bound: N joints (eqs. 3-4)
@@ -613,7 +664,8 @@ class PrediKCT {
   // The last layer's candidates in lanes ([entry][lane]), desktop profile only.
   struct LeafLanes {
     double q[N][lanes::kLanes], v[N][lanes::kLanes], v0[N][lanes::kLanes];
-    double qdot[N][lanes::kLanes];
+    double z[N][lanes::kLanes], u[6][lanes::kLanes];
+    int state[lanes::kLanes];
     double ip[3][lanes::kLanes], iR[9][lanes::kLanes];  // the MC node's ideal pose
     double pos[3][lanes::kLanes], R[9][lanes::kLanes], J[6 * N][lanes::kLanes];
     int cand[lanes::kLanes];

@@ -117,6 +117,27 @@ struct LaneOps {
     }
   }
 
+  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: the central
+  // branch kLanes draws at a time, the tails (4.85% of draws) by the scalar function.
+  static void normals(const std::uint64_t* bits, int count, double* out, int stride) {
+    typedef unsigned long long U __attribute__((vector_size(8 * W)));
+    using C = Rng::NormalCoefficients;
+    for (int f = 0; f < count; f += W) {  // bound: count / kLanes + 1
+      // A last partial group is padded with the word of u = 0.5 (central; never stored).
+      const int n = count - f < W ? count - f : W;
+      std::uint64_t word[W];
+      for (int i = 0; i < W; ++i) word[i] = i < n ? bits[f + i] : 0x8000000000000000ULL;  // bound: kLanes
+      U b;
+      __builtin_memcpy(&b, word, sizeof b);
+      const V u = (__builtin_convertvector(b >> 11, V) + 0.5) * 0x1.0p-53;
+      const V x = C::central(u);
+      const unsigned tails = lanes::bits((u < C::p_low) | (u > 1.0 - C::p_low));
+      for (int i = 0; i < n; ++i) {  // bound: kLanes
+        out[(f + i) * stride] = (tails & (1u << i)) ? Rng::normal_from_bits(word[i]) : x[i];
+      }
+    }
+  }
+
   // pose_sq_distance(a, b) for poses given as position and column-major rotation lanes:
   // rotation_angle(a.R, b.R) and the position gap.
   static V pose_sq_distance(const V* pa, const V* Ra, const V* pb, const V* Rb) {
@@ -180,24 +201,9 @@ class RolloutLanes {
   double q_hist[MaxSteps + 1][N][W];
   double v_hist[MaxSteps + 1][N][W];
 
-  // Lane l's normal draws from raw rng words, in order (normal[s][i][l] from bits[6 s + i]):
-  // Rng::normal_from_bits, with the central branch computed kLanes draws at a time.
+  // Lane l's normal draws from raw rng words, in order (normal[s][i][l] from bits[6 s + i]).
   void set_normals(int l, const std::uint64_t* bits, int count) {
-    typedef unsigned long long U __attribute__((vector_size(8 * W)));
-    using C = Rng::NormalCoefficients;
-    double* out = &normal[0][0][0];
-    int f = 0;
-    for (; f + W <= count; f += W) {  // bound: count / kLanes
-      U b;
-      __builtin_memcpy(&b, bits + f, sizeof b);
-      const V u = (__builtin_convertvector(b >> 11, V) + 0.5) * 0x1.0p-53;
-      const V x = C::central(u);
-      const unsigned tails = lanes::bits((u < C::p_low) | (u > 1.0 - C::p_low));
-      for (int i = 0; i < W; ++i) {  // bound: kLanes
-        out[(f + i) * W + l] = (tails & (1u << i)) ? Rng::normal_from_bits(bits[f + i]) : x[i];
-      }
-    }
-    for (; f < count; ++f) out[f * W + l] = Rng::normal_from_bits(bits[f]);  // bound: kLanes - 1
+    Ops::normals(bits, count, &normal[0][0][0] + l, W);
   }
 
   // Starts the lanes at S (kept: step() uses it; its pointers must stay valid until the last
