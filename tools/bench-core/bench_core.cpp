@@ -25,6 +25,11 @@
 using namespace pks;
 using Profile = ProfileDesktop;
 using Ctl = Controller<Profile>;
+// The desktop profile with the rollout lanes off: the one-rollout-at-a-time search (the same
+// results bit for bit, tests/core/test_lanes.cpp), measured in the same run for the ratio.
+struct ProfileOneAtATime : ProfileDesktop {
+  static constexpr bool kRolloutLanes = false;
+};
 constexpr int N = 7;
 using Vec = VecN<N>;
 
@@ -59,7 +64,8 @@ Vec start_pose() {
   return q;
 }
 
-void set_goals(Ctl* c) {
+template <class C>
+void set_goals(C* c) {
   Pose g[4];
   const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
   Mat3 down;
@@ -71,10 +77,11 @@ void set_goals(Ctl* c) {
   c->operator_model().set_goals(g, 4);
 }
 
-std::unique_ptr<Ctl> make(Preset preset, std::uint64_t seed) {
+template <class P = Profile>
+std::unique_ptr<Controller<P>> make(Preset preset, std::uint64_t seed) {
   Params p = preset_params(preset);
   p.seed = seed;
-  std::unique_ptr<Ctl> c(new Ctl());
+  std::unique_ptr<Controller<P>> c(new Controller<P>());
   if (c->init(p, &robots::fetch_gripper::kModel) != CoreStatus::kOk) {
     std::fprintf(stderr, "pks-bench-core: init failed\n");
     std::exit(1);
@@ -92,6 +99,53 @@ StepInput<N> input(const Vec& q, double t) {
   in.now_s = t;
   in.gripper_event = false;
   return in;
+}
+
+// Search throughput: search() of 400,000 units, 7 times; medians of arms/s and steps/s (CPU).
+template <class P>
+void throughput(double* arms, double* steps) {
+  auto c = make<P>(Preset::kPrediKCSLong, 2);
+  Vec q = start_pose();
+  StepOutput<N> o;
+  Budget none;
+  c->step(input(q, 0.1), none, &o);
+  std::vector<double> rates_arms, rates_steps;
+  for (int rep = 0; rep < 7; ++rep) {
+    const auto s0 = c->predikcs().stats();
+    Budget b;
+    b.steps = 400000;
+    const std::int64_t a = cpu_ns();
+    c->search(b);
+    const std::int64_t e = cpu_ns();
+    const auto s1 = c->predikcs().stats();
+    const double sec = static_cast<double>(e - a) * 1e-9;
+    rates_arms.push_back(static_cast<double>(s1.arms_completed - s0.arms_completed) / sec);
+    rates_steps.push_back(static_cast<double>(s1.rollout_steps - s0.rollout_steps) / sec);
+    c->step(input(q, 0.1 + 0.1 * (rep + 1)), none, &o);  // a new cycle: re-scoring included
+  }
+  *arms = percentile(rates_arms, 0.5);
+  *steps = percentile(rates_steps, 0.5);
+}
+
+// PrediKCT: CPU time per decision over 3,000 decisions; median and p99.9 in us.
+template <class P>
+void kct_decisions(double* median_us, double* p999_us, int* nodes) {
+  auto c = make<P>(Preset::kPrediKCT, 4);
+  Vec q = start_pose();
+  StepOutput<N> o;
+  Budget none;
+  std::vector<double> d;
+  for (int i = 0; i < 3000; ++i) {
+    const StepInput<N> in = input(q, 0.1 * (i + 1));
+    const std::int64_t a = cpu_ns();
+    c->step(in, none, &o);
+    d.push_back(static_cast<double>(cpu_ns() - a));
+    q += 0.1 * o.qdot;
+    if (i % 100 == 99) q = start_pose();
+  }
+  *median_us = percentile(d, 0.5) * 1e-3;
+  *p999_us = percentile(d, 0.999) * 1e-3;
+  *nodes = c->predikct().nodes_used();
 }
 
 struct Json {
@@ -158,26 +212,24 @@ int main(int argc, char** argv) {
 
   // 2. Search throughput (k = 7, 15 steps per rollout) and the cost of one unit.
   {
+    double arms = 0.0, steps = 0.0, arms1 = 0.0, steps1 = 0.0;
+    throughput<ProfileOneAtATime>(&arms1, &steps1);
+    throughput<Profile>(&arms, &steps);
+    j.add("predikcs_arms_per_s_one_at_a_time", arms1);
+    j.add("predikcs_lanes_speedup", arms / arms1);
+    std::printf("PrediKCS search, one rollout at a time: %.0f arms/s (lanes: %.2fx)\n", arms1,
+                arms / arms1);
     auto c = make(Preset::kPrediKCSLong, 2);
-    Vec q = start_pose();
-    StepOutput<N> o;
-    Budget none;
-    c->step(input(q, 0.1), none, &o);
-    std::vector<double> rates_arms, rates_steps;
-    for (int rep = 0; rep < 7; ++rep) {
-      const auto s0 = c->predikcs().stats();
-      Budget b;
-      b.steps = 400000;
-      const std::int64_t a = cpu_ns();
-      c->search(b);
-      const std::int64_t e = cpu_ns();
-      const auto s1 = c->predikcs().stats();
-      const double sec = static_cast<double>(e - a) * 1e-9;
-      rates_arms.push_back(static_cast<double>(s1.arms_completed - s0.arms_completed) / sec);
-      rates_steps.push_back(static_cast<double>(s1.rollout_steps - s0.rollout_steps) / sec);
-      c->step(input(q, 0.1 + 0.1 * (rep + 1)), none, &o);  // a new cycle: re-scoring included
+    {
+      Vec q = start_pose();
+      StepOutput<N> o;
+      Budget none;
+      c->step(input(q, 0.1), none, &o);
+      Budget warm;
+      warm.steps = 400000;
+      c->search(warm);  // the window as full as in the throughput runs
     }
-    const double arms = percentile(rates_arms, 0.5), steps = percentile(rates_steps, 0.5);
+
     j.add("predikcs_arms_per_s", arms);
     j.add("predikcs_steps_per_s", steps);
     j.add("predikcs_speedup_vs_original_arms", arms / 580.0);
@@ -199,26 +251,18 @@ int main(int argc, char** argv) {
                 percentile(unit, 0.5), percentile(unit, 0.999), percentile(unit, 1.0));
   }
 
-  // 3. PrediKCT decision (CPU time per decision).
+  // 3. PrediKCT decision (CPU time per decision), and with the last layer one candidate at a time.
   {
-    auto c = make(Preset::kPrediKCT, 4);
-    Vec q = start_pose();
-    StepOutput<N> o;
-    Budget none;
-    std::vector<double> d;
-    for (int i = 0; i < 3000; ++i) {
-      const StepInput<N> in = input(q, 0.1 * (i + 1));
-      const std::int64_t a = cpu_ns();
-      c->step(in, none, &o);
-      d.push_back(static_cast<double>(cpu_ns() - a));
-      q += 0.1 * o.qdot;
-      if (i % 100 == 99) q = start_pose();
-    }
-    j.add("predikct_decision_us", percentile(d, 0.5) * 1e-3);
-    j.add("predikct_decision_p999_us", percentile(d, 0.999) * 1e-3);
-    j.add("predikct_nodes", c->predikct().nodes_used());
-    std::printf("PrediKCT decision: median %.1f us, p99.9 %.1f us (%d motion-candidate nodes)\n",
-                percentile(d, 0.5) * 1e-3, percentile(d, 0.999) * 1e-3, c->predikct().nodes_used());
+    double med = 0.0, p999 = 0.0, med1 = 0.0, p9991 = 0.0;
+    int nodes = 0, nodes1 = 0;
+    kct_decisions<ProfileOneAtATime>(&med1, &p9991, &nodes1);
+    kct_decisions<Profile>(&med, &p999, &nodes);
+    j.add("predikct_decision_us", med);
+    j.add("predikct_decision_p999_us", p999);
+    j.add("predikct_nodes", nodes);
+    j.add("predikct_decision_us_one_at_a_time", med1);
+    std::printf("PrediKCT decision: median %.1f us, p99.9 %.1f us (%d motion-candidate nodes); "
+                "without lanes %.1f us\n", med, p999, nodes, med1);
   }
 
   // 4. Anytime curve: budget -> reference value of the chosen arm.
