@@ -39,6 +39,11 @@ check_cxx_compiler_flag(-Wno-psabi PKS_HAVE_WNO_PSABI)
 if(PKS_HAVE_WNO_PSABI)
   list(APPEND PKS_WARNINGS -Wno-psabi)
 endif()
+# Clang with -march=native (F16C): Eigen's Half.h expands clang's _cvtss_sh, a C99 compound
+# literal, which -Wpedantic flags inside Eigen's own code.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND PKS_WARNINGS -Wno-c99-extensions)
+endif()
 if(PKS_NATIVE AND NOT CMAKE_CROSSCOMPILING)
   check_cxx_compiler_flag(-march=native PKS_HAVE_MARCH_NATIVE)
   if(PKS_HAVE_MARCH_NATIVE)
