@@ -14,6 +14,7 @@
 
 #include "pks/controller.hpp"
 #include "pks/lanes.hpp"
+#include "pks/rollout_lanes.hpp"
 #include "pks_robots/fetch_gripper.hpp"
 #include "pks_robots/kinova_gen3.hpp"
 
@@ -241,6 +242,33 @@ void test_lane_helpers(void** state) {
   assert_int_equal(bad, 0);
 }
 
+// The lanes' normals and log against Rng::normal_from_bits and math::log, over random words and
+// the words at the tails' edges.
+void test_lane_normals_and_log(void** state) {
+  (void)state;
+  std::mt19937_64 g(9);
+  long bad = 0;
+  for (int it = 0; it < 20000; ++it) {
+    std::uint64_t w[13];
+    for (int i = 0; i < 13; ++i) w[i] = g();
+    if (it % 7 == 0) w[3] = 0;                      // u = 2^-54, the smallest
+    if (it % 11 == 0) w[4] = ~0ULL;                 // u just below 1
+    if (it % 13 == 0) w[5] = static_cast<std::uint64_t>(0.02425 * 0x1.0p64);  // the tail's edge
+    double n[13];
+    LaneOps<N>::normals(w, 13, n, 1);  // one full group and one padded group
+    for (int i = 0; i < 13; ++i) {
+      bad += !same(n[i], Rng::normal_from_bits(w[i]));
+      bad += !std::isfinite(n[i]);  // the top word once gave inf / inf
+    }
+    double x[lanes::kLanes];
+    for (int l = 0; l < lanes::kLanes; ++l) x[l] = Rng::uniform_open(w[l]) * (it % 2 ? 1.0 : 1e-10);
+    const lanes::V lg = lanes::vlog(lanes::load(x));
+    for (int l = 0; l < lanes::kLanes; ++l) bad += !same(lg[l], math::log(x[l]));
+  }
+  std::printf("lane normals and log vs scalar: %ld differing values\n", bad);
+  assert_int_equal(bad, 0);
+}
+
 // Halves<0, n> is the order Eigen's fixed-size products and norms sum in.
 void test_halves_is_eigen_order(void** state) {
   (void)state;
@@ -280,6 +308,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lane_helpers),
       cmocka_unit_test(test_halves_is_eigen_order),
+      cmocka_unit_test(test_lane_normals_and_log),
       cmocka_unit_test(test_fetch_long_preset),
       cmocka_unit_test(test_fetch_on_robot_and_short),
       cmocka_unit_test(test_fetch_singular_ramps_two_batches),

@@ -120,6 +120,34 @@ inline T vatan2(T y, T x) {
   r = select((x != x) | (y != y), x + y, r);
   return r;
 }
+// math::log per lane for positive normal finite x (the only inputs the lanes pass: uniforms in
+// (0, 1)); the same operations as the scalar function's main path.
+template <class T>
+inline T vlog(T x) {
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01,
+                   Lg3 = 2.857142874366239149e-01, Lg4 = 2.222219843214978396e-01,
+                   Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
+                   Lg7 = 1.479819860511658591e-01;
+  const Mask bits = reinterpret_cast<Mask>(x);
+  Mask k = ((bits >> 52) & 0x7ff) - 1022;
+  const T m0 = reinterpret_cast<T>((bits & static_cast<std::int64_t>(0x800fffffffffffffULL)) |
+                                   0x3fe0000000000000LL);
+  const Mask low = m0 < 0.70710678118654752440;
+  const T m = select(low, m0 * 2.0, m0);
+  k = k + (low & 1) * -1;  // --k where m was doubled
+  const T f = m - 1.0;
+  const T s = f / (2.0 + f);
+  const T z = s * s;
+  const T w = z * z;
+  const T t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
+  const T t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
+  const T R = t2 + t1;
+  const T hfsq = 0.5 * f * f;
+  const T dk = __builtin_convertvector(k, T);
+  return dk * kLn2Hi - ((hfsq - (s * (hfsq + R) + dk * kLn2Lo)) - f);
+}
+
 template <class T>
 inline void vsincos(T x, T* s, T* c) {  // math::sincos per lane, through sincos_n
   double xs[kLanes], ss[kLanes], cs[kLanes];

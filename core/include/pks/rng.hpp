@@ -74,9 +74,13 @@ class Rng {
     }
   };
   static double uniform_open(std::uint64_t bits) {
-    // (0, 1) exclusive: the tails take log(u) and log(1 - u).
-    return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53;
+    // (0, 1) exclusive: the tails take log(u) and log(1 - u). The top word 2^53 - 1 rounds
+    // to 1.0 (2^53 - 0.5 is halfway, ties to even); it becomes the largest double below 1, or
+    // its normal would be inf / inf (found by tests/core/test_lanes.cpp).
+    const double u = (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53;
+    return u < 1.0 ? u : kBelowOne;
   }
+  static constexpr double kBelowOne = 0x1.fffffffffffffp-1;
   static double normal_from_bits(std::uint64_t bits) {
     using C = NormalCoefficients;
     const double u = uniform_open(bits);

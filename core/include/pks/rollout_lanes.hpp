@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "pks/chain.hpp"
 #include "pks/lanes.hpp"
@@ -117,24 +118,33 @@ struct LaneOps {
     }
   }
 
-  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: the central
-  // branch kLanes draws at a time, the tails (4.85% of draws) by the scalar function.
+  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: kLanes draws at
+  // a time, both branches as selects (the tails, 4.85% of draws, only for groups that have one).
   static void normals(const std::uint64_t* bits, int count, double* out, int stride) {
-    typedef unsigned long long U __attribute__((vector_size(8 * W)));
     using C = Rng::NormalCoefficients;
     for (int f = 0; f < count; f += W) {  // bound: count / kLanes + 1
       // A last partial group is padded with the word of u = 0.5 (central; never stored).
       const int n = count - f < W ? count - f : W;
       std::uint64_t word[W];
       for (int i = 0; i < W; ++i) word[i] = i < n ? bits[f + i] : 0x8000000000000000ULL;  // bound: kLanes
-      U b;
+      Mask b;
       __builtin_memcpy(&b, word, sizeof b);
-      const V u = (__builtin_convertvector(b >> 11, V) + 0.5) * 0x1.0p-53;
-      const V x = C::central(u);
-      const unsigned tails = lanes::bits((u < C::p_low) | (u > 1.0 - C::p_low));
-      for (int i = 0; i < n; ++i) {  // bound: kLanes
-        out[(f + i) * stride] = (tails & (1u << i)) ? Rng::normal_from_bits(word[i]) : x[i];
+      // Rng::uniform_open: the top 53 bits (exact as a signed integer), + 0.5, times 2^-53.
+      // (a logical shift: the arithmetic one's sign copies are masked off)
+      const Mask top = (b >> 11) & static_cast<std::int64_t>((1ULL << 53) - 1);
+      const V u0 = (__builtin_convertvector(top, V) + 0.5) * 0x1.0p-53;
+      const V u = lanes::select(u0 < 1.0, u0, lanes::splat(Rng::kBelowOne));
+      V x = C::central(u);
+      const Mask lo = u < C::p_low;
+      const Mask tail = lo | (u > 1.0 - C::p_low);
+      if (lanes::bits(tail) != 0u) {
+        // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
+        const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
+        const V xt = (((((C::c1 * t + C::c2) * t + C::c3) * t + C::c4) * t + C::c5) * t + C::c6) /
+                     ((((C::d1 * t + C::d2) * t + C::d3) * t + C::d4) * t + 1.0);
+        x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
       }
+      for (int i = 0; i < n; ++i) out[(f + i) * stride] = x[i];  // bound: kLanes
     }
   }
 
