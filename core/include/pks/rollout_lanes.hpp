@@ -125,10 +125,14 @@ struct LaneOps {
     for (int f = 0; f < count; f += W) {  // bound: count / kLanes + 1
       // A last partial group is padded with the word of u = 0.5 (central; never stored).
       const int n = count - f < W ? count - f : W;
-      std::uint64_t word[W];
-      for (int i = 0; i < W; ++i) word[i] = i < n ? bits[f + i] : 0x8000000000000000ULL;  // bound: kLanes
       Mask b;
-      __builtin_memcpy(&b, word, sizeof b);
+      if (n == W) {
+        __builtin_memcpy(&b, bits + f, sizeof b);  // straight from the words (no copy to stall on)
+      } else {
+        std::uint64_t word[W];
+        for (int i = 0; i < W; ++i) word[i] = i < n ? bits[f + i] : 0x8000000000000000ULL;  // bound: kLanes
+        __builtin_memcpy(&b, word, sizeof b);
+      }
       // Rng::uniform_open: the top 53 bits (exact as a signed integer), + 0.5, times 2^-53.
       // (a logical shift: the arithmetic one's sign copies are masked off)
       const Mask top = (b >> 11) & static_cast<std::int64_t>((1ULL << 53) - 1);
@@ -144,7 +148,9 @@ struct LaneOps {
                      ((((C::d1 * t + C::d2) * t + C::d3) * t + C::d4) * t + 1.0);
         x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
       }
-      for (int i = 0; i < n; ++i) out[(f + i) * stride] = x[i];  // bound: kLanes
+      double xs[W];
+      __builtin_memcpy(xs, &x, sizeof xs);
+      for (int i = 0; i < n; ++i) out[(f + i) * stride] = xs[i];  // bound: kLanes
     }
   }
 
