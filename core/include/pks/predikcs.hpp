@@ -553,8 +553,9 @@ class PrediKCS {
   }
 
   // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need. With
-  // rollout lanes, the first step of a rollout computes it and the next kLanes - 1 rollouts
-  // whole, side by side (one unit); their steps are then units that only count.
+  // rollout lanes, the first step of a rollout starts it and the next kLanes - 1 rollouts side
+  // by side; each unit of that rollout is then one lockstep step of all of them, and the units
+  // of the others only count.
   void rollout_step(Rng* rng) {
     if (work_.step == 0 && !in_lanes(work_.rollout) && lanes_usable()) start_lanes(rng);
     if (in_lanes(work_.rollout)) {
