@@ -83,18 +83,10 @@ inline T copysign(T mag, T sgn) {  // std::copysign per lane (bit operations, ex
 // intervals (the same operands per lane, so the same quotient).
 template <class T>
 inline T vatan2(T y, T x) {
-  constexpr double kPiHi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
-  constexpr double kPio2Hi = 1.5707963267948965580e+00;
-  constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
-                             9.82793723247329054082e-01, 1.57079632679489655800e+00};
-  constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
-                             1.39033110312309984516e-17, 6.12323399573676603587e-17};
-  constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
-                             1.42857142725034663711e-01,  -1.11111104054623557880e-01,
-                             9.09088713343650656196e-02,  -7.69187620504482999495e-02,
-                             6.66107313738753120669e-02,  -5.83357013379057348645e-02,
-                             4.97687799461593236017e-02,  -3.65315727442169155270e-02,
-                             1.62858201153657823623e-02};
+  using A = math::detail::Atan;
+  constexpr double kPiHi = A::kPiHi, kPiLo = A::kPiLo, kPio2Hi = A::kPio2Hi;
+  constexpr const double* kHi = A::kHi;
+  constexpr const double* kLo = A::kLo;
   const T ay = vabs(y), ax = vabs(x);
   // atan_pos(ay / ax): the interval, then x' = num / den.
   const T a = ay / ax;
@@ -104,11 +96,8 @@ inline T vatan2(T y, T x) {
   const T xr = select(m0, a, num / den);
   const T hi = select(m1, splat<T>(kHi[0]), select(m2, splat<T>(kHi[1]), select(m3, splat<T>(kHi[2]), splat<T>(kHi[3]))));
   const T lo = select(m1, splat<T>(kLo[0]), select(m2, splat<T>(kLo[1]), select(m3, splat<T>(kLo[2]), splat<T>(kLo[3]))));
-  const T z = xr * xr;
-  const T w = z * z;
-  const T s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
-  const T s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
-  T zz = select(m0, xr - xr * (s1 + s2), hi - ((xr * (s1 + s2) - lo) - xr));
+  const T p = A::poly(xr);
+  T zz = select(m0, xr - xr * p, hi - ((xr * p - lo) - xr));
   // The guards for |y/x| beyond 2^60 either way.
   zz = select(ay > ax * 0x1.0p60, splat<T>(kPio2Hi + 0.5 * kPiLo),
               select((x < 0.0) & (ay < ax * 0x1.0p-60), splat<T>(0.0), zz));
@@ -121,14 +110,9 @@ inline T vatan2(T y, T x) {
   return r;
 }
 // math::log per lane for positive normal finite x (the only inputs the lanes pass: uniforms in
-// (0, 1)); the same operations as the scalar function's main path.
+// (0, 1)); the scalar function's reduction on the bits, then its shared arithmetic.
 template <class T>
 inline T vlog(T x) {
-  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-  constexpr double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01,
-                   Lg3 = 2.857142874366239149e-01, Lg4 = 2.222219843214978396e-01,
-                   Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
-                   Lg7 = 1.479819860511658591e-01;
   const Mask bits = reinterpret_cast<Mask>(x);
   Mask k = ((bits >> 52) & 0x7ff) - 1022;
   const T m0 = reinterpret_cast<T>((bits & static_cast<std::int64_t>(0x800fffffffffffffULL)) |
@@ -136,16 +120,7 @@ inline T vlog(T x) {
   const Mask low = m0 < 0.70710678118654752440;
   const T m = select(low, m0 * 2.0, m0);
   k = k + (low & 1) * -1;  // --k where m was doubled
-  const T f = m - 1.0;
-  const T s = f / (2.0 + f);
-  const T z = s * s;
-  const T w = z * z;
-  const T t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
-  const T t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
-  const T R = t2 + t1;
-  const T hfsq = 0.5 * f * f;
-  const T dk = __builtin_convertvector(k, T);
-  return dk * kLn2Hi - ((hfsq - (s * (hfsq + R) + dk * kLn2Lo)) - f);
+  return math::detail::log_reduced(m - 1.0, __builtin_convertvector(k, T));
 }
 
 template <class T>

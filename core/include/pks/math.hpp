@@ -157,14 +157,30 @@ inline double exp(double x) {
 // Natural logarithm (fdlibm's e_log.c scheme): x = 2^k (1 + f) with sqrt(2)/2 < 1 + f <
 // sqrt(2), s = f / (2 + f), log(1 + f) = f - (f^2/2 - s (f^2/2 + R(s^2))). log(0) = -inf,
 // log(negative) = NaN.
-inline double log(double x) {
-  if (!(x > 0.0)) return x == 0.0 ? -HUGE_VAL : (x - x) / (x - x);
-  if (x == HUGE_VAL) return x;
+namespace detail {
+// log(1 + f) + k ln 2 for m = 1 + f in [sqrt(2)/2, sqrt(2)) and dk = k: the arithmetic after the
+// reduction, shared with the lanes' lanes::vlog (T = double or a lane vector).
+template <class T>
+inline T log_reduced(T f, T dk) {
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
   constexpr double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01,
                    Lg3 = 2.857142874366239149e-01, Lg4 = 2.222219843214978396e-01,
                    Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
                    Lg7 = 1.479819860511658591e-01;
+  const T s = f / (2.0 + f);
+  const T z = s * s;
+  const T w = z * z;
+  const T t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
+  const T t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
+  const T R = t2 + t1;
+  const T hfsq = 0.5 * f * f;
+  return dk * kLn2Hi - ((hfsq - (s * (hfsq + R) + dk * kLn2Lo)) - f);
+}
+}  // namespace detail
+
+inline double log(double x) {
+  if (!(x > 0.0)) return x == 0.0 ? -HUGE_VAL : (x - x) / (x - x);
+  if (x == HUGE_VAL) return x;
   // x = m 2^k with m in [0.5, 1), from the bits (exact; subnormals first scaled by 2^54).
   int k = 0;
   if (x < 0x1.0p-1022) {
@@ -181,32 +197,39 @@ inline double log(double x) {
     m *= 2.0;
     --k;
   }
-  const double f = m - 1.0;
-  const double s = f / (2.0 + f);
-  const double z = s * s;
-  const double w = z * z;
-  const double t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
-  const double t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
-  const double R = t2 + t1;
-  const double hfsq = 0.5 * f * f;
-  const double dk = static_cast<double>(k);
-  return dk * kLn2Hi - ((hfsq - (s * (hfsq + R) + dk * kLn2Lo)) - f);
+  return detail::log_reduced(m - 1.0, static_cast<double>(k));
 }
 
 // atan on [0, inf) (fdlibm's s_atan.c: reduction to |t| <= 7/16 around 0, 0.5, 1, 1.5, inf,
 // then an odd polynomial).
 namespace detail {
+// fdlibm's atan tables: the interval bases' atan in two parts, and the polynomial.
+struct Atan {
+  static constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
+                                    9.82793723247329054082e-01, 1.57079632679489655800e+00};
+  static constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
+                                    1.39033110312309984516e-17, 6.12323399573676603587e-17};
+  static constexpr double kPiHi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
+  static constexpr double kPio2Hi = 1.5707963267948965580e+00;
+  // s1 + s2 of the reduced argument x (T = double or a lane vector, shared with lanes::vatan2).
+  template <class T>
+  static T poly(T x) {
+    constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
+                               1.42857142725034663711e-01,  -1.11111104054623557880e-01,
+                               9.09088713343650656196e-02,  -7.69187620504482999495e-02,
+                               6.66107313738753120669e-02,  -5.83357013379057348645e-02,
+                               4.97687799461593236017e-02,  -3.65315727442169155270e-02,
+                               1.62858201153657823623e-02};
+    const T z = x * x;
+    const T w = z * z;
+    const T s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+    const T s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+    return s1 + s2;
+  }
+};
 inline double atan_pos(double x) {
-  constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
-                             9.82793723247329054082e-01, 1.57079632679489655800e+00};
-  constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
-                             1.39033110312309984516e-17, 6.12323399573676603587e-17};
-  constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
-                             1.42857142725034663711e-01,  -1.11111104054623557880e-01,
-                             9.09088713343650656196e-02,  -7.69187620504482999495e-02,
-                             6.66107313738753120669e-02,  -5.83357013379057348645e-02,
-                             4.97687799461593236017e-02,  -3.65315727442169155270e-02,
-                             1.62858201153657823623e-02};
+  constexpr const double* kHi = Atan::kHi;
+  constexpr const double* kLo = Atan::kLo;
   int id;
   if (x < 0.4375) {
     id = -1;
@@ -225,20 +248,17 @@ inline double atan_pos(double x) {
     id = 3;
     x = -1.0 / x;
   }
-  const double z = x * x;
-  const double w = z * z;
-  const double s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
-  const double s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
-  if (id < 0) return x - x * (s1 + s2);
-  return kHi[id] - ((x * (s1 + s2) - kLo[id]) - x);
+  const double p = Atan::poly(x);
+  if (id < 0) return x - x * p;
+  return kHi[id] - ((x * p - kLo[id]) - x);
 }
 }  // namespace detail
 
 // atan2(y, x) in [-pi, pi] for finite arguments (the core never passes infinities), quadrants
 // as std::atan2, atan2(0, 0) = 0.
 inline double atan2(double y, double x) {
-  constexpr double kPiHi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
-  constexpr double kPio2Hi = 1.5707963267948965580e+00;
+  constexpr double kPiHi = detail::Atan::kPiHi, kPiLo = detail::Atan::kPiLo;
+  constexpr double kPio2Hi = detail::Atan::kPio2Hi;
   if (!(x == x) || !(y == y)) return x + y;
   const double ay = std::fabs(y), ax = std::fabs(x);
   if (ay == 0.0) return x >= 0.0 && !std::signbit(x) ? y : std::copysign(kPiHi, y);

@@ -27,7 +27,7 @@ struct SearchStats {
   std::uint64_t reevaluations = 0;   // arms re-scored at a newer state
   std::uint64_t voo_uniform = 0, voo_gaussian = 0, voo_cell_misses = 0;
   std::uint64_t lane_batches = 0;  // batches of rollouts computed in lanes (rollout_lanes.hpp)
-  std::uint64_t lane_settles = 0;  // batches ended early by a new cycle or a reset
+  std::uint64_t lane_settles = 0;  // batches ended early by the next cycle or a reset
 };
 
 template <class Profile>

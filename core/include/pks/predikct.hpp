@@ -398,23 +398,19 @@ class PrediKCT {
       *z = s.z;
       return;
     }
+    // N normals in draw order (with lanes side by side, LaneOps::normals: the same values).
+    double n[N];
     if constexpr (Profile::kRolloutLanes) {
-      // The same N draws in the same order, the normals side by side (LaneOps::normals).
       std::uint64_t bits[N];
-      double n[N];
       for (int j = 0; j < N; ++j) bits[j] = rng->next_u64();  // bound: N joints
       LaneOps<N>::normals(bits, N, n, 1);
-      for (int j = 0; j < N; ++j) {  // bound: N joints (eqs. 3-4)
-        const double mean = 0.5 * (s.z(j) + s.grad(j));
-        const double d = s.z(j) - s.grad(j);
-        (*z)(j) = mean + std::sqrt(0.5 * d * d) * n[j];
-      }
-      return;
+    } else {
+      for (int j = 0; j < N; ++j) n[j] = rng->normal();  // bound: N joints
     }
     for (int j = 0; j < N; ++j) {  // bound: N joints (eqs. 3-4)
       const double mean = 0.5 * (s.z(j) + s.grad(j));
       const double d = s.z(j) - s.grad(j);
-      (*z)(j) = mean + std::sqrt(0.5 * d * d) * rng->normal();
+      (*z)(j) = mean + std::sqrt(0.5 * d * d) * n[j];
     }
   }
 

@@ -64,7 +64,13 @@ class Rng {
     static constexpr double d1 = 7.784695709041462e-03, d2 = 3.224671290700398e-01,
                             d3 = 2.445134137142996e+00, d4 = 3.754408661907416e+00;
     static constexpr double p_low = 0.02425;
-    // The uniform in (0, 1) of a draw, and the central branch (p_low <= u <= 1 - p_low).
+    // The tails' rational function of t = sqrt(-2 log(min(u, 1 - u))), before the sign.
+    template <class T>
+    static T tail(T t) {
+      return (((((c1 * t + c2) * t + c3) * t + c4) * t + c5) * t + c6) /
+             ((((d1 * t + d2) * t + d3) * t + d4) * t + 1.0);
+    }
+    // The central branch (p_low <= u <= 1 - p_low).
     template <class T>
     static T central(T u) {
       const T q = u - 0.5;
@@ -86,8 +92,7 @@ class Rng {
     const double u = uniform_open(bits);
     if (u < C::p_low || u > 1.0 - C::p_low) {
       const double t = std::sqrt(-2.0 * math::log(u < C::p_low ? u : 1.0 - u));
-      const double x = (((((C::c1 * t + C::c2) * t + C::c3) * t + C::c4) * t + C::c5) * t + C::c6) /
-                       ((((C::d1 * t + C::d2) * t + C::d3) * t + C::d4) * t + 1.0);
+      const double x = C::tail(t);
       return u < C::p_low ? x : -x;
     }
     return C::central(u);

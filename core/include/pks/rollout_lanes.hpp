@@ -20,7 +20,6 @@
 #pragma once
 
 #include <cmath>
-#include <type_traits>
 
 #include "pks/chain.hpp"
 #include "pks/lanes.hpp"
@@ -144,8 +143,7 @@ struct LaneOps {
       if (lanes::bits(tail) != 0u) {
         // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
         const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
-        const V xt = (((((C::c1 * t + C::c2) * t + C::c3) * t + C::c4) * t + C::c5) * t + C::c6) /
-                     ((((C::d1 * t + C::d2) * t + C::d3) * t + C::d4) * t + 1.0);
+        const V xt = C::tail(t);
         x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
       }
       double xs[W];
@@ -258,12 +256,6 @@ class RolloutLanes {
     evaluate(S);
     lanes::store(reward_out[s], reward(S, cp, cR, u));
     copy_state(s + 1);
-  }
-
-  // All S.steps steps. Cost: S.steps lane steps.
-  void run(const Setup& S) {
-    begin(S);
-    for (int s = 0; s < S.steps; ++s) step(s);  // bound: steps <= MaxSteps
   }
 
  private:
