@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(predikcs VERSION 0.2.0 LANGUAGES C CXX)
+project(predikcs VERSION 0.3.0 LANGUAGES C CXX)
 
 # The front door is the Makefile; this is the build it drives. `make` (in the top folder) builds
 # everything, and every program an issue names ends up in build/bin/.
@@ -17,10 +17,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(PKS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PKS_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 option(PKS_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
-# The rollout lanes (core/include/pks/lanes.hpp) are one AVX-512 register only when the compiler
-# may use the host's instructions. Turn off for a binary that must run on other x86 machines
-# (the results are the same bits either way; only the speed differs).
-option(PKS_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# Portable by default: baseline x86-64 (or the target's baseline), with the AVX2 and AVX-512
+# variants of the C ABI compiled beside it and chosen at run time (capi/CMakeLists.txt,
+# PKS_CPU_VARIANTS). PKS_NATIVE is for people who build where they run: everything compiled for
+# the build machine's CPU, one variant only; the library then runs on that kind of CPU only.
+option(PKS_NATIVE "Compile for the build machine's CPU (-march=native) instead of dispatching" OFF)
+# Warnings stop the build in `make test` (and so in CI), never in a user's build.
+option(PKS_WERROR "Treat warnings as errors in the project's own code" OFF)
 
 # The shared facts (URDFs, recordings) live beside the repository, never inside it.
 get_filename_component(PKS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
@@ -31,7 +34,10 @@ if(NOT PKS_PYTHON)
 endif()
 
 # Bit-identical results across builds and targets need no FMA contraction (see docs/design.md).
-set(PKS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wpedantic)
+set(PKS_WARNINGS -Wall -Wextra -Wshadow -Wpedantic)
+if(PKS_WERROR)
+  list(APPEND PKS_WARNINGS -Werror)
+endif()
 # -Wpsabi only notes that a 64-byte vector passed by value would use another calling convention
 # with AVX-512 enabled; the lane helpers are inline and never cross an ABI boundary.
 include(CheckCXXCompilerFlag)

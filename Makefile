@@ -41,11 +41,14 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 $(ASAN_BUILD)/CMakeCache.txt:
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_BUILD_BENCH=OFF -DPKS_WERROR=ON $(CMAKE_FLAGS)
 
-test-release: build
-	@tools/deps.sh can
-	@tools/deps.sh embedded
+# The test builds treat warnings as errors (PKS_WERROR); `make`, `make demo` and `make install`
+# do not, so that a user's build is never stopped by a warning of another compiler or CPU.
+test-release: deps
+	@tools/deps.sh test can embedded
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPKS_WERROR=ON $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
@@ -56,7 +59,8 @@ test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 
 $(FUZZ_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_FUZZ=ON \
-		-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPKS_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+		-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPKS_BUILD_BENCH=OFF -DPKS_WERROR=ON \
+		-DPKS_CPU_VARIANTS=OFF $(CMAKE_FLAGS)
 
 # Only the fuzzers are built there (target pks_fuzzers); each runs as a CTest test (label fuzz)
 # over a working copy of its committed seed corpus, and prints executions and exec/s.

@@ -25,3 +25,7 @@ configure_file(${CMAKE_SOURCE_DIR}/cmake/predikcs.pc.in ${_pks_cfg_dir}/predikcs
 install(FILES ${_pks_cfg_dir}/predikcsConfig.cmake ${_pks_cfg_dir}/predikcsConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/predikcs)
 install(FILES ${_pks_cfg_dir}/predikcs.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# The licence and the third-party notice (the generated robots' data licences) go with the
+# library: a user who ships it ships them.
+install(FILES ${CMAKE_SOURCE_DIR}/LICENSE ${CMAKE_SOURCE_DIR}/NOTICE
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -20,7 +20,8 @@ sys.path.insert(0, HERE)
 import urdf2cpp  # noqa: E402  (beside this script)
 
 MANIFEST = os.path.join(HERE, 'robots.txt')
-REGISTRY_FIRST_LINE = '// generated from robots/robots.txt by robots/regen.py; do not edit\n'
+REGISTRY_FIRST_LINE = ('// generated from robots/robots.txt by robots/regen.py; do not edit\n'
+                       '// SPDX-License-Identifier: MIT\n')
 
 
 def read_manifest(path):
@@ -31,8 +32,9 @@ def read_manifest(path):
             if not line:
                 continue
             fields = line.split()
-            if len(fields) != 4:
-                raise urdf2cpp.Refusal('line %d' % lineno, 'expected NAME URDF ROOT TIP, got %r' % line)
+            if len(fields) != 5:
+                raise urdf2cpp.Refusal('line %d' % lineno,
+                                       'expected NAME URDF ROOT TIP LICENCE, got %r' % line)
             name = fields[0]
             urdf2cpp.check_name(name)
             if any(r[0] == name for r in robots):
@@ -107,10 +109,10 @@ def main(argv=None):
         sys.stderr.write('regen: error: %s: %s: %s\n' % (MANIFEST, r.element, r.reason))
         return 2
     outputs = {}
-    for name, urdf, root, tip in robots:
+    for name, urdf, root, tip, licence in robots:
         path = os.path.join(shared, urdf)
         try:
-            header, source = urdf2cpp.generate(path, root, tip, name, 'shared/' + urdf)
+            header, source = urdf2cpp.generate(path, root, tip, name, 'shared/' + urdf, licence)
         except urdf2cpp.Refusal as r:
             sys.stderr.write('regen: error: %s: %s: %s\n' % (path, r.element, r.reason))
             return 2

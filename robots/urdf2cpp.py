@@ -534,7 +534,19 @@ _JOINT_TYPE_CXX = {
 }
 
 
-def generate(urdf_path, root, tip, name, source_label):
+def licence_lines(source_label, data_licence):
+    """The SPDX line (second line of every generated file) and, when the URDF's kinematic data
+    carry a licence of their own (an SPDX identifier), the line that says whose they are."""
+    if not data_licence:
+        return '// SPDX-License-Identifier: MIT\n'
+    if not re.match(r'^[A-Za-z0-9.+-]+$', data_licence):
+        raise Refusal('licence', 'not an SPDX identifier: %r' % data_licence)
+    return ('// SPDX-License-Identifier: MIT AND %s\n'
+            '// The kinematic parameters below come from %s (%s); see NOTICE.\n'
+            % (data_licence, source_label, data_licence))
+
+
+def generate(urdf_path, root, tip, name, source_label, data_licence=None):
     """Returns (header text, source text). Raises Refusal on bad input."""
     links, joints_by_child = read_urdf(urdf_path)
     chain = [ChainJoint(j) for j in find_chain(links, joints_by_child, root, tip)]
@@ -545,7 +557,7 @@ def generate(urdf_path, root, tip, name, source_label):
     assert dof == len(movable)
 
     first = ('// generated from %s (root %s, tip %s) by robots/urdf2cpp.py; do not edit\n'
-             % (source_label, root, tip))
+             % (source_label, root, tip)) + licence_lines(source_label, data_licence)
     ns_open = 'namespace pks {\nnamespace robots {\nnamespace %s {\n' % name
     ns_close = '}  // namespace %s\n}  // namespace robots\n}  // namespace pks\n' % name
 
@@ -643,12 +655,15 @@ def main(argv=None):
     ap.add_argument('--out-dir', required=True, help='writes OUT/pks_robots/NAME.hpp and OUT/NAME.cpp')
     ap.add_argument('--source-label', help='text for the first line and RobotModel::source '
                                            '(default: --urdf as given)')
+    ap.add_argument('--data-licence', help="SPDX identifier of the URDF's kinematic data, "
+                                           'written into the generated files (see NOTICE)')
     args = ap.parse_args(argv)
     label = args.source_label if args.source_label is not None else args.urdf
     try:
         check_name(args.name)
         check_label(label)
-        header, source = generate(args.urdf, args.root, args.tip, args.name, label)
+        header, source = generate(args.urdf, args.root, args.tip, args.name, label,
+                                  args.data_licence)
     except Refusal as r:
         sys.stderr.write('urdf2cpp: error: %s: %s: %s\n' % (args.urdf, r.element, r.reason))
         return EXIT_REFUSED

@@ -42,9 +42,11 @@
  *     6 x dof column-major (J[6*j + r]), rows vx vy vz wx wy wz, axes of the robot's root frame,
  *     reference point at the tip origin (KDL's convention); quaternions w, x, y, z.
  *   - Work bounds are stated with N = dof (7), A = the profile's max arms, G = max goals, and
- *     U = search units; one unit is at most one rollout step (one FK + Jacobian + 6x6 Cholesky,
- *     a few hundred flops around it; docs/algorithms.md), or one re-scoring of a stored arm, or
- *     one VOO draw (at most voo_tries x A x N flops).
+ *     U = search units; one unit is at most one lockstep step of a batch of rollouts (up to 8
+ *     rollout steps side by side, each one FK + Jacobian + 6x6 Cholesky and a few hundred flops
+ *     around it; the batch's first unit also draws its random numbers: up to 8 x (1 + 6 steps)
+ *     normals; docs/algorithms.md), or one re-scoring of a stored arm, or one VOO try (at most
+ *     A x N flops). Counted in units, the search is the same whatever the CPU variant.
  */
 #ifndef PREDIKCS_H
 #define PREDIKCS_H
@@ -59,9 +61,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 2
+#define PKS_VERSION_MINOR 3
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.2.0"
+#define PKS_VERSION_STRING "0.3.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -124,8 +126,10 @@ enum pks_status_code {
   PKS_ERR_CONFIG_EXCEEDS_PROFILE = -301, /* the parameters need more than the profile holds */
   PKS_ERR_CONFIG_INVALID = -302,     /* a parameter is outside its documented range */
   PKS_ERR_CONFIG_LIMITS = -303,      /* joint limits widen the robot's or are inconsistent */
-  PKS_ERR_CONFIG_VERSION = -304      /* the config was not made by pks_config_default of this
+  PKS_ERR_CONFIG_VERSION = -304,     /* the config was not made by pks_config_default of this
                                         library version */
+  PKS_ERR_CPU_VARIANT = -305         /* cpu_variant names a variant this library does not hold
+                                        or this CPU cannot run (pks_cpu_variant_supported) */
 };
 
 /* A static, NUL-terminated English name of the status (e.g. "PKS_ERR_NULL: a required pointer
@@ -193,6 +197,32 @@ enum pks_joint_type_code {
 #define PKS_FLAG_NULLSPACE_SCALED (1u << 8) /* the nullspace term was shortened (never the task
                                                part) so that the output fits every joint's
                                                velocity, position and acceleration box */
+
+/* CPU variants. On x86-64 the library holds its code compiled three times, for baseline x86-64
+ * (SSE2), for x86-64-v3 (AVX2) and for x86-64-v4 (AVX-512), and each controller runs the widest
+ * one this CPU supports (cpuid, at pks_init), unless its config forces one (cpu_variant). Every
+ * variant computes the same IEEE operations in the same order (no FMA contraction), so the
+ * outputs are the same bits whichever runs; only the speed differs (docs/design.md). A build
+ * for another architecture, or with PKS_NATIVE (for the build machine's own CPU), holds
+ * PKS_CPU_BASELINE only. */
+typedef int32_t pks_cpu_variant_t;
+enum pks_cpu_variant_code {
+  PKS_CPU_AUTO = 0,     /* the widest variant this library holds and this CPU runs (default) */
+  PKS_CPU_BASELINE = 1, /* the build's baseline instructions; PrediKCS rollouts one at a time
+                           where vectors do not pay (x86-64 SSE2) */
+  PKS_CPU_AVX2 = 2,     /* x86-64-v3 (AVX2, FMA, BMI2): rollouts in lanes */
+  PKS_CPU_AVX512 = 3    /* x86-64-v4 (AVX-512 F, CD, BW, DQ, VL): rollouts in lanes */
+};
+#define PKS_CPU_VARIANT_COUNT 4
+
+/* 1 if this library holds variant v and this CPU (and its operating system) can run it, else
+ * 0; PKS_CPU_AUTO is always 1. O(1) (cpuid and xgetbv). ISR: yes. */
+int32_t pks_cpu_variant_supported(pks_cpu_variant_t v);
+/* What PKS_CPU_AUTO resolves to on this CPU (never PKS_CPU_AUTO). O(1). ISR: yes. */
+pks_cpu_variant_t pks_cpu_variant_auto(void);
+/* Static name of v ("auto", "baseline", "avx2", "avx512"), NULL for an unknown value. O(1).
+ * ISR: yes. */
+const char* pks_cpu_variant_name(pks_cpu_variant_t v);
 
 /* ---------------------------------------------------------------------------------------------
  * Compiled-in robots and profiles. */
@@ -343,6 +373,12 @@ typedef struct pks_config_t {
   pks_predikcs_config_t predikcs;
 
   pks_predikct_config_t predikct;
+
+  /* Which compiled variant runs this controller: PKS_CPU_* (default PKS_CPU_AUTO, the widest
+   * this CPU runs). Forcing one is for tests and for chasing a difference: every variant gives
+   * the same outputs. A variant not held or not runnable here: PKS_ERR_CPU_VARIANT. */
+  pks_cpu_variant_t cpu_variant;
+  int32_t reserved0; /* 0 */
 } pks_config_t;
 
 /* Fills *cfg with the preset's parameters (docs/c-api.md lists them) for the named robot: its
@@ -364,7 +400,8 @@ typedef struct pks_controller_t pks_controller_t;
  * PKS_ERR_ALIGNMENT; PKS_ERR_REENTRANT (mem holds a controller that is inside a call, e.g. init
  * from its clock callback); PKS_ERR_UNKNOWN_ROBOT; PKS_ERR_BAD_ENUM (other enums and 0/1 flags);
  * PKS_ERR_NOT_FINITE; PKS_ERR_CONFIG_INVALID; PKS_ERR_CONFIG_LIMITS;
- * PKS_ERR_CONFIG_EXCEEDS_PROFILE (also a robot whose dof is not the profile's), in this order.
+ * PKS_ERR_CONFIG_EXCEEDS_PROFILE (also a robot whose dof is not the profile's);
+ * PKS_ERR_CPU_VARIANT, in this order.
  * On error *out is NULL; once mem has passed the size, alignment and re-entrancy checks,
  * whatever controller it held is invalidated, whatever the outcome.
  * Work: O(size of the profile's state) to construct it (about 2 ms for desktop, 30 us for mcu on
@@ -505,6 +542,10 @@ typedef struct pks_diagnostics_t {
   uint64_t arms_dropped;      /* PrediKCS: arms whose rollouts all failed alignment */
   uint64_t arms_expired;      /* PrediKCS: arms older than tau */
   uint64_t reevaluations;     /* PrediKCS: arms re-scored at a newer state */
+  uint64_t lane_batches;      /* PrediKCS: batches of an arm's rollouts computed side by side
+                                 in vector lanes (0 in a variant where lanes do not pay) */
+  pks_cpu_variant_t cpu_variant; /* the variant running this controller (never PKS_CPU_AUTO) */
+  int32_t reserved0;
 } pks_diagnostics_t;
 
 /* Copies the counters. Errors: PKS_ERR_NOT_INITIALISED, PKS_ERR_NULL. Work: O(A) (counts the

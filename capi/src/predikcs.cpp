@@ -11,6 +11,7 @@
 #include <new>
 #include <type_traits>
 
+#include "cpu_variant.hpp"
 #include "pks/controller.hpp"
 #include "pks_robots/registry.hpp"
 
@@ -68,11 +69,14 @@ struct Header {
   std::uint64_t magic;  // magic_for(profile): a corrupted profile field fails the check too
   const void* self;     // the address the controller was built at: a moved copy fails
   std::int32_t profile;
-  std::int32_t busy;  // inside a call: a call from the clock callback is refused
+  std::int32_t busy;     // inside a call: a call from the clock callback is refused
+  std::int32_t variant;  // PKS_CPU_* whose code built it and runs it (cpu_variant.hpp)
+  std::int32_t reserved;
 };
 
-constexpr std::uint64_t magic_for(std::int32_t profile) {
-  return kMagic ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(profile)) << 56);
+constexpr std::uint64_t magic_for(std::int32_t profile, std::int32_t variant) {
+  return kMagic ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(profile)) << 56) ^
+         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(variant)) << 48);
 }
 
 // Profile-independent state of the C layer.
@@ -163,15 +167,42 @@ const Header* live_header(const void* p) {
   const Header* h = static_cast<const Header*>(p);
   if (h->self != p) return nullptr;
   if (h->profile != PKS_PROFILE_DESKTOP && h->profile != PKS_PROFILE_MCU) return nullptr;
-  if (h->magic != magic_for(h->profile)) return nullptr;
+  if (h->variant <= PKS_CPU_AUTO || h->variant >= PKS_CPU_VARIANT_COUNT) return nullptr;
+  if (h->magic != magic_for(h->profile, h->variant)) return nullptr;
   return h;
 }
+
+// A live controller built by another variant: that variant's table (the baseline forwards every
+// call on it there). In a variant other than the baseline, a controller of another variant is
+// not one of its own: live_header_own() refuses it.
+const pks_variant_api_t* forward_of(const void* p) {
+#if PKS_DISPATCHER
+  const Header* h = live_header(p);
+  if (h == nullptr || h->variant == PKS_VARIANT_ID) return nullptr;
+  return pks_cpu::table(h->variant);
+#else
+  (void)p;
+  return nullptr;
+#endif
+}
+// A controller this variant's code may act on.
+const Header* live_header_own(const void* p) {
+  const Header* h = live_header(p);
+  return h != nullptr && h->variant == PKS_VARIANT_ID ? h : nullptr;
+}
+
+// Every public function that acts on a controller starts with this: a controller of another
+// variant is that variant's to run.
+#define PKS_FORWARD(ctl, fn, ...)                                  \
+  do {                                                              \
+    if (const pks_variant_api_t* fwd_ = forward_of(ctl)) return fwd_->fn(__VA_ARGS__); \
+  } while (0)
 
 // Runs f on the controller's Instance<Profile>.
 template <class F>
 pks_status_t dispatch(pks_controller_t* c, F&& f) {
   if (c == nullptr) return PKS_ERR_NULL;
-  const Header* h = live_header(c);
+  const Header* h = live_header_own(c);
   if (h == nullptr) return PKS_ERR_NOT_INITIALISED;
   if (h->profile == PKS_PROFILE_DESKTOP) return f(*reinterpret_cast<Instance<ProfileDesktop>*>(c));
   return f(*reinterpret_cast<Instance<ProfileMcu>*>(c));
@@ -179,7 +210,7 @@ pks_status_t dispatch(pks_controller_t* c, F&& f) {
 template <class F>
 pks_status_t dispatch_const(const pks_controller_t* c, F&& f) {
   if (c == nullptr) return PKS_ERR_NULL;
-  const Header* h = live_header(c);
+  const Header* h = live_header_own(c);
   if (h == nullptr) return PKS_ERR_NOT_INITIALISED;
   if (h->profile == PKS_PROFILE_DESKTOP)
     return f(*reinterpret_cast<const Instance<ProfileDesktop>*>(c));
@@ -238,6 +269,8 @@ pks::Params to_params(const pks_config_t& c) {
   p.damping = c.damping;
   p.gradient_gain = c.gradient_gain;
   p.stale_timeout_s = c.stale_timeout_s;
+  // The lanes where this variant's instructions make them pay (the same results either way).
+  p.rollout_lanes = pks::lanes::kPays;
   p.alpha = c.predikcs.alpha;
   p.dt = c.predikcs.dt_s;
   p.h = c.predikcs.horizon_s;
@@ -331,8 +364,10 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
       (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
       (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
-      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1))
+      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
+      c.cpu_variant < PKS_CPU_AUTO || c.cpu_variant >= PKS_CPU_VARIANT_COUNT)
     return PKS_ERR_BAD_ENUM;
+  if (c.reserved0 != 0) return PKS_ERR_CONFIG_INVALID;
 
   const Range r[] = {
       {c.period_s, 1e-4, 10.0},
@@ -438,8 +473,10 @@ void build(void* mem, const pks_config_t& cfg, const pks::RobotModel* robot) {
   }
   c.h.busy = 0;
   c.h.profile = std::is_same<P, ProfileDesktop>::value ? PKS_PROFILE_DESKTOP : PKS_PROFILE_MCU;
+  c.h.variant = PKS_VARIANT_ID;
+  c.h.reserved = 0;
   c.h.self = mem;
-  c.h.magic = magic_for(c.h.profile);  // last: the controller is live from here on
+  c.h.magic = magic_for(c.h.profile, c.h.variant);  // last: the controller is live from here on
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -783,6 +820,8 @@ const char* pks_status_str(pks_status_t status) {
     case PKS_ERR_CONFIG_VERSION:
       return "PKS_ERR_CONFIG_VERSION: the config was not made by pks_config_default of this "
              "version";
+    case PKS_ERR_CPU_VARIANT:
+      return "PKS_ERR_CPU_VARIANT: cpu_variant names a variant this library or CPU lacks";
     default:
       return "unknown status";
   }
@@ -867,6 +906,15 @@ pks_status_t pks_init(void* mem, size_t size, const pks_config_t* cfg, pks_contr
   if (st == PKS_OK)
     st = c.profile == PKS_PROFILE_DESKTOP ? core_fit<ProfileDesktop>(c) : core_fit<ProfileMcu>(c);
   if (st != PKS_OK) return st;
+#if PKS_VARIANT_ID == PKS_VARIANT_BASELINE
+  const std::int32_t variant = pks_cpu::resolve(c.cpu_variant);
+  if (variant < 0) return PKS_ERR_CPU_VARIANT;
+  // Another variant builds (and then runs) it, from the copy: it validates again (same code).
+  if (const pks_variant_api_t* t = pks_cpu::table(variant)) return t->init(mem, size, &c, out);
+#else
+  // Reached through the baseline's pks_init, which has chosen this variant.
+  if (c.cpu_variant != PKS_CPU_AUTO && c.cpu_variant != PKS_VARIANT_ID) return PKS_ERR_CPU_VARIANT;
+#endif
   if (c.profile == PKS_PROFILE_DESKTOP)
     build<ProfileDesktop>(mem, c, robot);
   else
@@ -877,6 +925,7 @@ pks_status_t pks_init(void* mem, size_t size, const pks_config_t* cfg, pks_contr
 
 pks_status_t pks_step(pks_controller_t* ctl, const pks_input_t* in, const pks_budget_t* budget,
                       pks_output_t* out) {
+  PKS_FORWARD(ctl, step, ctl, in, budget, out);
   if (out != nullptr) zero_output(out, 0, PKS_OK);
   const pks_status_t st =
       dispatch(ctl, [&](auto& x) -> pks_status_t { return step_impl(x, in, budget, out); });
@@ -885,20 +934,24 @@ pks_status_t pks_step(pks_controller_t* ctl, const pks_input_t* in, const pks_bu
 }
 
 pks_status_t pks_search(pks_controller_t* ctl, const pks_budget_t* budget, int64_t* units_spent) {
+  PKS_FORWARD(ctl, search, ctl, budget, units_spent);
   if (units_spent != nullptr) *units_spent = 0;
   return dispatch(ctl,
                   [&](auto& x) -> pks_status_t { return search_impl(x, budget, units_spent); });
 }
 
 pks_status_t pks_reset(pks_controller_t* ctl) {
+  PKS_FORWARD(ctl, reset, ctl);
   return dispatch(ctl, [](auto& x) -> pks_status_t { return reset_impl(x); });
 }
 
 pks_status_t pks_set_goals(pks_controller_t* ctl, const pks_pose_t* goals, int32_t count) {
+  PKS_FORWARD(ctl, set_goals, ctl, goals, count);
   return dispatch(ctl, [&](auto& x) -> pks_status_t { return set_goals_impl(x, goals, count); });
 }
 
 pks_status_t pks_clear_goals(pks_controller_t* ctl) {
+  PKS_FORWARD(ctl, clear_goals, ctl);
   return dispatch(ctl, [](auto& x) -> pks_status_t {
     if (x.c.h.busy) return fail(x.c, PKS_ERR_REENTRANT);
     (void)x.ctl.operator_model().set_goals(nullptr, 0);
@@ -907,6 +960,7 @@ pks_status_t pks_clear_goals(pks_controller_t* ctl) {
 }
 
 pks_status_t pks_reset_belief(pks_controller_t* ctl) {
+  PKS_FORWARD(ctl, reset_belief, ctl);
   return dispatch(ctl, [](auto& x) -> pks_status_t {
     if (x.c.h.busy) return fail(x.c, PKS_ERR_REENTRANT);
     x.ctl.operator_model().reset_belief();
@@ -916,6 +970,7 @@ pks_status_t pks_reset_belief(pks_controller_t* ctl) {
 
 pks_status_t pks_get_belief(const pks_controller_t* ctl, double prob[PKS_MAX_GOALS],
                             int32_t* count) {
+  PKS_FORWARD(ctl, get_belief, ctl, prob, count);
   return dispatch_const(ctl, [&](const auto& x) -> pks_status_t {
     if (prob == nullptr || count == nullptr) return PKS_ERR_NULL;
     const auto& op = x.ctl.operator_model();
@@ -927,6 +982,7 @@ pks_status_t pks_get_belief(const pks_controller_t* ctl, double prob[PKS_MAX_GOA
 }
 
 pks_status_t pks_get_diagnostics(const pks_controller_t* ctl, pks_diagnostics_t* out) {
+  PKS_FORWARD(ctl, get_diagnostics, ctl, out);
   return dispatch_const(ctl, [&](const auto& x) -> pks_status_t {
     if (out == nullptr) return PKS_ERR_NULL;
     *out = x.c.diag;
@@ -939,11 +995,15 @@ pks_status_t pks_get_diagnostics(const pks_controller_t* ctl, pks_diagnostics_t*
     out->arms_dropped = s.arms_dropped;
     out->arms_expired = s.arms_expired;
     out->reevaluations = s.reevaluations;
+    out->lane_batches = s.lane_batches;
+    out->cpu_variant = PKS_VARIANT_ID;
+    out->reserved0 = 0;
     return PKS_OK;
   });
 }
 
 pks_status_t pks_get_robot_info(const pks_controller_t* ctl, pks_robot_info_t* out) {
+  PKS_FORWARD(ctl, get_robot_info, ctl, out);
   return dispatch_const(ctl, [&](const auto& x) -> pks_status_t {
     if (out == nullptr) return PKS_ERR_NULL;
     std::memset(out, 0, sizeof(*out));
@@ -968,6 +1028,7 @@ pks_status_t pks_get_robot_info(const pks_controller_t* ctl, pks_robot_info_t* o
 
 pks_status_t pks_fk(pks_controller_t* ctl, const double q_rad[], pks_pose_t* pose,
                     double rot_colmajor[9]) {
+  PKS_FORWARD(ctl, fk, ctl, q_rad, pose, rot_colmajor);
   return dispatch(ctl, [&](auto& x) -> pks_status_t {
     if (pose == nullptr) return fail(x.c, PKS_ERR_NULL);
     const pks_status_t st = check_query_q(q_rad);
@@ -985,6 +1046,7 @@ pks_status_t pks_fk(pks_controller_t* ctl, const double q_rad[], pks_pose_t* pos
 }
 
 pks_status_t pks_jacobian(pks_controller_t* ctl, const double q_rad[], double J[]) {
+  PKS_FORWARD(ctl, jacobian, ctl, q_rad, J);
   return dispatch(ctl, [&](auto& x) -> pks_status_t {
     if (J == nullptr) return fail(x.c, PKS_ERR_NULL);
     const pks_status_t st = check_query_q(q_rad);
@@ -995,6 +1057,7 @@ pks_status_t pks_jacobian(pks_controller_t* ctl, const double q_rad[], double J[
 }
 
 pks_status_t pks_manipulability(pks_controller_t* ctl, const double q_rad[], double* m) {
+  PKS_FORWARD(ctl, manipulability, ctl, q_rad, m);
   return dispatch(ctl, [&](auto& x) -> pks_status_t {
     if (m == nullptr) return fail(x.c, PKS_ERR_NULL);
     const pks_status_t st = check_query_q(q_rad);
@@ -1007,3 +1070,14 @@ pks_status_t pks_manipulability(pks_controller_t* ctl, const double q_rad[], dou
 }
 
 }  // extern "C"
+
+#if PKS_VARIANT_ID != PKS_VARIANT_BASELINE
+// This variant's entry points for the baseline's dispatcher: the only symbol of this variant's
+// object that stays global (capi/CMakeLists.txt localises the rest).
+extern "C" __attribute__((visibility("default"))) const pks_variant_api_t PKS_VARIANT_TABLE;
+extern "C" const pks_variant_api_t PKS_VARIANT_TABLE = {
+    PKS_VARIANT_ID,     pks_init,        pks_step,           pks_search,
+    pks_reset,          pks_set_goals,   pks_clear_goals,    pks_reset_belief,
+    pks_get_belief,     pks_get_diagnostics, pks_get_robot_info, pks_fk,
+    pks_jacobian,       pks_manipulability};
+#endif

@@ -87,6 +87,7 @@ static const ifield_t kInts[] = {
     IF(predikct.depth, 1, 5),
     IF(predikct.branch_q, 1, 4),
     IF(predikct.branch_u, 1, 3),
+    IF(cpu_variant, 0, 3),
 };
 
 static int documented_init_status(pks_status_t st) {
@@ -102,6 +103,7 @@ static int documented_init_status(pks_status_t st) {
     case PKS_ERR_CONFIG_INVALID:
     case PKS_ERR_CONFIG_LIMITS:
     case PKS_ERR_CONFIG_EXCEEDS_PROFILE:
+    case PKS_ERR_CPU_VARIANT:
       return 1;
     default:
       return 0;

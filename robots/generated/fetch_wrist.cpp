@@ -1,4 +1,6 @@
 // generated from shared/robots/fetch/fetch.urdf (root torso_lift_link, tip wrist_roll_link) by robots/urdf2cpp.py; do not edit
+// SPDX-License-Identifier: MIT AND CC-BY-NC-SA-4.0
+// The kinematic parameters below come from shared/robots/fetch/fetch.urdf (CC-BY-NC-SA-4.0); see NOTICE.
 #include "pks_robots/fetch_wrist.hpp"
 
 #include <limits>

@@ -1,4 +1,6 @@
 // generated from shared/robots/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf (root base_link, tip end_effector_link) by robots/urdf2cpp.py; do not edit
+// SPDX-License-Identifier: MIT AND BSD-3-Clause
+// The kinematic parameters below come from shared/robots/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf (BSD-3-Clause); see NOTICE.
 #include "pks_robots/kinova_gen3.hpp"
 
 #include <limits>

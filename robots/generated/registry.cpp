@@ -1,4 +1,5 @@
 // generated from robots/robots.txt by robots/regen.py; do not edit
+// SPDX-License-Identifier: MIT
 #include "pks_robots/registry.hpp"
 
 #include "pks_robots/fetch_gripper.hpp"

@@ -13,6 +13,22 @@ endif()
 pks_add_test(NAME test_capi_random SOURCES test_capi_random.c LIBS predikcs
              ARGS ${PKS_CAPI_CYCLES} 20261213 TIMEOUT 1500)
 
+# Every CPU variant this machine runs against the baseline, bit for bit (predikcs.h "CPU variants").
+pks_add_test(NAME test_capi_variants SOURCES test_capi_variants.c LIBS predikcs TIMEOUT 900)
+# Each variant's object exports its table only (capi/CMakeLists.txt), and the check can fail.
+foreach(_obj IN LISTS PKS_VARIANT_OBJECTS)
+  get_filename_component(_name ${_obj} NAME_WE)
+  add_test(NAME check_symbols_${_name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_variant_symbols.sh ${_obj} ${_name})
+endforeach()
+if(PKS_VARIANT_OBJECTS)
+  add_test(NAME check_variant_symbols_detects_code
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_variant_symbols.sh
+                   $<TARGET_OBJECTS:pks_fixture_global> pks_variant_none)
+  set_tests_properties(check_variant_symbols_detects_code PROPERTIES
+                       PASS_REGULAR_EXPRESSION "defines global code")
+endif()
+
 # Every entry point with allocation trapped (the guard owns malloc: not under ASan).
 pks_add_test(NAME test_capi_no_malloc SOURCES test_capi_no_malloc.c ../common/alloc_guard.c
              LIBS predikcs LABELS no-asan)

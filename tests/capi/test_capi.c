@@ -95,7 +95,8 @@ static void test_status_strings(void** s) {
                                        PKS_ERR_CONFIG_EXCEEDS_PROFILE,
                                        PKS_ERR_CONFIG_INVALID,
                                        PKS_ERR_CONFIG_LIMITS,
-                                       PKS_ERR_CONFIG_VERSION};
+                                       PKS_ERR_CONFIG_VERSION,
+                                       PKS_ERR_CPU_VARIANT};
   const int n = (int)(sizeof(codes) / sizeof(codes[0]));
   int i, k, known = 0;
   (void)s;

@@ -1,7 +1,7 @@
 # pks-bench-core: controller benchmarks (fast path, search throughput, PrediKCT, anytime curve).
 add_executable(pks-bench-core bench_core.cpp)
 target_compile_options(pks-bench-core PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})
-target_link_libraries(pks-bench-core PRIVATE pks_core pks_robots)
+target_link_libraries(pks-bench-core PRIVATE predikcs pks_core pks_robots)
 # configure_file makes CMake re-run (and re-copy) when the script changes.
 configure_file(pks-bench-core-run ${CMAKE_CURRENT_BINARY_DIR}/pks-bench-core-run COPYONLY)
 file(COPY ${CMAKE_CURRENT_BINARY_DIR}/pks-bench-core-run DESTINATION ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}

@@ -1,6 +1,8 @@
 // pks-bench-core OUTDIR: the controller benchmarks of `make bench` (docs/benchmarks.md).
 //   - fast path latency per call (median, p99.9) with a populated PrediKCS window;
-//   - PrediKCS search throughput at k = 7 rollouts of 15 steps (long-horizon preset), one core;
+//   - PrediKCS search throughput at k = 7 rollouts of 15 steps (long-horizon preset), one core,
+//     through the C ABI for every CPU variant this machine runs (predikcs.h "CPU variants"):
+//     the one chosen at run time, AVX-512, AVX2 and the baseline (one rollout at a time);
 //   - the cost of one search unit (the worst overshoot of a deadline);
 //   - PrediKCT time per decision at its defaults;
 //   - the anytime curve: value of the chosen arm (under a large reference evaluation) against
@@ -21,6 +23,7 @@
 
 #include "pks/controller.hpp"
 #include "pks_robots/fetch_gripper.hpp"
+#include "predikcs.h"
 
 using namespace pks;
 using Profile = ProfileDesktop;
@@ -148,12 +151,121 @@ void kct_decisions(double* median_us, double* p999_us, int* nodes) {
   *nodes = c->predikct().nodes_used();
 }
 
+// The original's search, its strongest build, per core (../shared/notes/original-implementation.md:
+// about 1,160 arms/s; PrediKCT 9.7 ms per decision), measured on a 2-vCPU AVX-512 Xeon.
+constexpr double kOriginalArmsPerS = 1160.0;
+constexpr double kOriginalKctDecisionUs = 9700.0;
+
+// The same measurement as throughput(), through the C ABI with a forced CPU variant: search
+// throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
+// or library lacks the variant.
+bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps) {
+  if (!pks_cpu_variant_supported(v)) return false;
+  pks_config_t cfg;
+  if (pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper") != PKS_OK) std::exit(1);
+  cfg.seed = 2;
+  cfg.cpu_variant = v;
+  const size_t size = pks_controller_size(cfg.profile);
+  std::unique_ptr<unsigned char[]> mem(new unsigned char[size + PKS_CONTROLLER_ALIGN]);
+  void* p = mem.get() + (PKS_CONTROLLER_ALIGN -
+                         reinterpret_cast<std::uintptr_t>(mem.get()) % PKS_CONTROLLER_ALIGN);
+  pks_controller_t* c = nullptr;
+  if (pks_init(p, size, &cfg, &c) != PKS_OK) {
+    std::fprintf(stderr, "pks-bench-core: pks_init failed for variant %s\n", pks_cpu_variant_name(v));
+    std::exit(1);
+  }
+  {  // the goals of set_goals(), through the C ABI
+    const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
+    Mat3 down;
+    down << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    pks_pose_t pg[4];
+    for (int i = 0; i < 4; ++i) {
+      const Quat qu = quaternion_from_rotation(i < 2 ? down : Mat3::Identity());
+      for (int k = 0; k < 3; ++k) pg[i].pos_m[k] = pts[i][k];
+      pg[i].quat_wxyz[0] = qu.w();
+      pg[i].quat_wxyz[1] = qu.x();
+      pg[i].quat_wxyz[2] = qu.y();
+      pg[i].quat_wxyz[3] = qu.z();
+    }
+    if (pks_set_goals(c, pg, 4) != PKS_OK) std::exit(1);
+  }
+  const Vec q = start_pose();
+  auto cycle = [&](double t) {
+    pks_input_t in{};
+    in.dof = N;
+    for (int j = 0; j < N; ++j) in.q_rad[j] = q(j);
+    in.twist_lin_m_s[2] = -0.075;
+    in.twist_time_s = t;
+    in.now_s = t;
+    pks_output_t o;
+    if (pks_step(c, &in, nullptr, &o) != PKS_OK) std::exit(1);
+  };
+  cycle(0.1);
+  std::vector<double> rates_arms, rates_steps;
+  for (int rep = 0; rep < 7; ++rep) {
+    pks_diagnostics_t d0, d1;
+    pks_get_diagnostics(c, &d0);
+    const pks_budget_t b = {400000, 0};
+    std::int64_t spent = 0;
+    const std::int64_t a = cpu_ns();
+    if (pks_search(c, &b, &spent) != PKS_OK) std::exit(1);
+    const std::int64_t e = cpu_ns();
+    pks_get_diagnostics(c, &d1);
+    const double sec = static_cast<double>(e - a) * 1e-9;
+    rates_arms.push_back(static_cast<double>(d1.arms_completed - d0.arms_completed) / sec);
+    rates_steps.push_back(static_cast<double>(d1.rollout_steps - d0.rollout_steps) / sec);
+    cycle(0.1 + 0.1 * (rep + 1));
+  }
+  *arms = percentile(rates_arms, 0.5);
+  *steps = percentile(rates_steps, 0.5);
+  return true;
+}
+
+// PrediKCT through the C ABI with a forced variant: CPU time per pks_step over 3,000 decisions
+// (as kct_decisions()); median in us. False when the variant is absent.
+bool capi_kct(pks_cpu_variant_t v, double* median_us) {
+  if (!pks_cpu_variant_supported(v)) return false;
+  pks_config_t cfg;
+  if (pks_config_default(&cfg, PKS_PRESET_PREDIKCT, "fetch_gripper") != PKS_OK) std::exit(1);
+  cfg.seed = 4;
+  cfg.cpu_variant = v;
+  const size_t size = pks_controller_size(cfg.profile);
+  std::unique_ptr<unsigned char[]> mem(new unsigned char[size + PKS_CONTROLLER_ALIGN]);
+  void* p = mem.get() + (PKS_CONTROLLER_ALIGN -
+                         reinterpret_cast<std::uintptr_t>(mem.get()) % PKS_CONTROLLER_ALIGN);
+  pks_controller_t* c = nullptr;
+  if (pks_init(p, size, &cfg, &c) != PKS_OK) std::exit(1);
+  Vec q = start_pose();
+  std::vector<double> d;
+  for (int i = 0; i < 3000; ++i) {
+    pks_input_t in{};
+    in.dof = N;
+    for (int j = 0; j < N; ++j) in.q_rad[j] = q(j);
+    in.twist_lin_m_s[2] = -0.075;
+    in.twist_time_s = in.now_s = 0.1 * (i + 1);
+    pks_output_t o;
+    const std::int64_t a = cpu_ns();
+    if (pks_step(c, &in, nullptr, &o) != PKS_OK) std::exit(1);
+    d.push_back(static_cast<double>(cpu_ns() - a));
+    for (int j = 0; j < N; ++j) q(j) += 0.1 * o.qdot_rad_s[j];
+    if (i % 100 == 99) q = start_pose();
+  }
+  *median_us = percentile(d, 0.5) * 1e-3;
+  return true;
+}
+
 struct Json {
   std::string s = "{";
   void add(const char* k, double v) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "%s\n  \"%s\": %.6g", s.size() > 1 ? "," : "", k, v);
     s += buf;
+  }
+  void add_null(const char* k) {  // a figure this machine cannot measure: absent, not zero
+    s += (s.size() > 1 ? ",\n  \"" : "\n  \"") + std::string(k) + "\": null";
+  }
+  void add_string(const char* k, const char* v) {
+    s += (s.size() > 1 ? ",\n  \"" : "\n  \"") + std::string(k) + "\": \"" + v + "\"";
   }
   std::string str() const { return s + "\n}\n"; }
 };
@@ -210,15 +322,49 @@ int main(int argc, char** argv) {
                 percentile(lat, 0.5), percentile(lat, 0.999), c->predikcs().alive_arms());
   }
 
-  // 2. Search throughput (k = 7, 15 steps per rollout) and the cost of one unit.
+  // 2. Search throughput (k = 7, 15 steps per rollout) per CPU variant through the C ABI, the
+  // core's own build (baseline instructions) beside it, and the cost of one unit.
   {
-    double arms = 0.0, steps = 0.0, arms1 = 0.0, steps1 = 0.0;
-    throughput<ProfileOneAtATime>(&arms1, &steps1);
-    throughput<Profile>(&arms, &steps);
+    const pks_cpu_variant_t chosen = pks_cpu_variant_auto();
+    j.add_string("dispatch_variant", pks_cpu_variant_name(chosen));
+    double arms1 = 0.0, steps1 = 0.0;
+    capi_throughput(PKS_CPU_BASELINE, &arms1, &steps1);
     j.add("predikcs_arms_per_s_one_at_a_time", arms1);
+    j.add("predikcs_steps_per_s_one_at_a_time", steps1);
+    std::printf("PrediKCS search, baseline variant (one rollout at a time): %.0f arms/s, %.0f "
+                "rollout steps/s\n", arms1, steps1);
+    double arms = arms1, steps = steps1;
+    const struct {
+      pks_cpu_variant_t v;
+      const char* key;
+    } variants[] = {{PKS_CPU_AVX2, "avx2"}, {PKS_CPU_AVX512, "avx512"}};
+    for (const auto& vr : variants) {
+      double a = 0.0, s = 0.0;
+      const std::string k = std::string("predikcs_arms_per_s_") + vr.key;
+      const std::string ks = std::string("predikcs_steps_per_s_") + vr.key;
+      const std::string kr = std::string("predikcs_speedup_") + vr.key + "_vs_one_at_a_time";
+      if (!capi_throughput(vr.v, &a, &s)) {
+        j.add_null(k.c_str());
+        j.add_null(ks.c_str());
+        j.add_null(kr.c_str());
+        std::printf("PrediKCS search, %s variant: absent (this CPU or library lacks it)\n", vr.key);
+        continue;
+      }
+      j.add(k.c_str(), a);
+      j.add(ks.c_str(), s);
+      j.add(kr.c_str(), a / arms1);
+      std::printf("PrediKCS search, %s variant: %.0f arms/s, %.0f rollout steps/s (%.2fx the one "
+                  "at a time)\n", vr.key, a, s, a / arms1);
+      if (vr.v == chosen) arms = a, steps = s;
+    }
     j.add("predikcs_lanes_speedup", arms / arms1);
-    std::printf("PrediKCS search, one rollout at a time: %.0f arms/s (lanes: %.2fx)\n", arms1,
-                arms / arms1);
+    {  // the core linked directly (tools and tests do): the baseline instructions, lanes on
+      double ac = 0.0, sc = 0.0;
+      throughput<Profile>(&ac, &sc);
+      j.add("predikcs_arms_per_s_core_baseline_lanes", ac);
+      std::printf("PrediKCS search, the core's baseline build with its 8 lanes in SSE2: %.0f "
+                  "arms/s\n", ac);
+    }
     auto c = make(Preset::kPrediKCSLong, 2);
     {
       Vec q = start_pose();
@@ -232,10 +378,13 @@ int main(int argc, char** argv) {
 
     j.add("predikcs_arms_per_s", arms);
     j.add("predikcs_steps_per_s", steps);
-    j.add("predikcs_speedup_vs_original_arms", arms / 580.0);
+    j.add("predikcs_speedup_vs_original_arms", arms / kOriginalArmsPerS);
+    j.add("predikcs_goal_fraction_of_100x", arms / (100.0 * kOriginalArmsPerS));
     j.add("predikcs_steps_per_rollout", c->predikcs().sizes().steps);
-    std::printf("PrediKCS search: %.0f arms/s, %.0f rollout steps/s (CPU time, median of 7; "
-                "original: 580 arms/s)\n", arms, steps);
+    std::printf("PrediKCS search (%s, chosen at run time): %.0f arms/s, %.0f rollout steps/s "
+                "(CPU time, median of 7) = %.1fx the original's %.0f arms/s per core\n",
+                pks_cpu_variant_name(chosen), arms, steps, arms / kOriginalArmsPerS,
+                kOriginalArmsPerS);
     std::vector<double> unit;
     for (int i = 0; i < 200000; ++i) {
       Budget b;
@@ -251,18 +400,26 @@ int main(int argc, char** argv) {
                 percentile(unit, 0.5), percentile(unit, 0.999), percentile(unit, 1.0));
   }
 
-  // 3. PrediKCT decision (CPU time per decision), and with the last layer one candidate at a time.
+  // 3. PrediKCT decision (CPU time per decision): through the C ABI in the variant chosen at
+  // run time and in the baseline; the core's own build with and without its lanes.
   {
-    double med = 0.0, p999 = 0.0, med1 = 0.0, p9991 = 0.0;
+    double med = 0.0, p999 = 0.0, med1 = 0.0, p9991 = 0.0, med_auto = 0.0, med_base = 0.0;
     int nodes = 0, nodes1 = 0;
     kct_decisions<ProfileOneAtATime>(&med1, &p9991, &nodes1);
     kct_decisions<Profile>(&med, &p999, &nodes);
-    j.add("predikct_decision_us", med);
-    j.add("predikct_decision_p999_us", p999);
+    capi_kct(PKS_CPU_AUTO, &med_auto);
+    capi_kct(PKS_CPU_BASELINE, &med_base);
+    j.add("predikct_decision_us", med_auto);
+    j.add("predikct_decision_us_baseline", med_base);
+    j.add("predikct_speedup_vs_original", kOriginalKctDecisionUs / med_auto);
+    j.add("predikct_decision_us_core_baseline_lanes", med);
+    j.add("predikct_decision_p999_us_core_baseline_lanes", p999);
     j.add("predikct_nodes", nodes);
     j.add("predikct_decision_us_one_at_a_time", med1);
-    std::printf("PrediKCT decision: median %.1f us, p99.9 %.1f us (%d motion-candidate nodes); "
-                "without lanes %.1f us\n", med, p999, nodes, med1);
+    std::printf("PrediKCT decision: median %.1f us (%s) = %.0fx the original's 9.7 ms, baseline "
+                "variant %.1f us; the core's baseline build %.1f us with lanes (p99.9 %.1f us, %d "
+                "nodes), %.1f us without\n", med_auto, pks_cpu_variant_name(pks_cpu_variant_auto()),
+                kOriginalKctDecisionUs / med_auto, med_base, med, p999, nodes, med1);
   }
 
   // 4. Anytime curve: budget -> reference value of the chosen arm.

@@ -15,8 +15,8 @@
 
 #include <cmath>
 #include <cstdint>
-#if defined(__AVX512DQ__)
-#include <immintrin.h>  // the compiler's intrinsics (freestanding), for bits() only
+#if defined(__AVX512DQ__) || defined(__AVX2__)
+#include <immintrin.h>  // the compiler's intrinsics (freestanding), for bits() and vtrunc() only
 #endif
 
 #include "pks/math.hpp"
@@ -34,7 +34,25 @@ namespace pks {
 namespace lanes {
 
 constexpr bool kAvailable = PKS_HAS_LANES != 0;
+// Whether the lanes are faster than one rollout at a time for the instructions this translation
+// unit is compiled for: with AVX2 or AVX-512 a V is one or two registers; with baseline x86-64
+// (SSE2) it is four, and the lanes measure slower than the scalar search (docs/benchmarks.md).
+// The C ABI is compiled once per instruction set (capi/CMakeLists.txt) and sets
+// Params::rollout_lanes from this; the results are the same bits either way.
+#if defined(__AVX2__) || defined(__AVX512F__) || defined(__aarch64__)
+constexpr bool kPays = kAvailable;
+#else
+constexpr bool kPays = false;
+#endif
+// One register per V where it holds 8 doubles (AVX-512) or 4 (AVX2 without AVX-512: 8 lanes
+// there would be two registers each, and the register pressure of a rollout step made them
+// slower than one rollout at a time). Elsewhere 8, the layout the scalar fallback keeps. The
+// lane count changes how many rollouts share a batch, never a result (docs/design.md).
+#if defined(__AVX2__) && !defined(__AVX512F__)
+constexpr int kLanes = 4;
+#else
 constexpr int kLanes = 8;
+#endif
 typedef double V __attribute__((vector_size(8 * kLanes)));
 // A comparison's result: a 64-bit integer per lane, all ones or all zeros.
 typedef decltype(V{} < V{}) Mask;
@@ -49,10 +67,14 @@ template <class T>
 inline void store(double* p, T v) {
   __builtin_memcpy(p, &v, sizeof v);
 }
-static_assert(kLanes == 8, "splat() and bits() are written for 8 lanes");
+static_assert(kLanes == 8 || kLanes == 4, "splat() and bits() are written for 4 or 8 lanes");
 template <class T = V>
-inline T splat(double c) {
-  return T{c, c, c, c, c, c, c, c};  // one broadcast
+inline T splat(double c) {  // one broadcast
+  if constexpr (kLanes == 8) {
+    return T{c, c, c, c, c, c, c, c};
+  } else {
+    return T{c, c, c, c};
+  }
 }
 template <class T>
 inline T select(Mask m, T a, T b) {
@@ -64,13 +86,20 @@ inline T vabs(T x) {  // fabs: clears the sign bit (exact)
 }
 template <class T>
 inline T vsqrt(T x) {  // IEEE sqrt per lane (one vsqrtpd where the target has it)
-  T r;
+  T r = x;  // every lane is overwritten (initialised: GCC 12 cannot see that under AVX-512)
   for (int l = 0; l < kLanes; ++l) r[l] = std::sqrt(x[l]);  // bound: kLanes
   return r;
 }
 template <class T>
 inline T vtrunc(T x) {  // static_cast<long>(x) back to double, for |x| < 2^63
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+  // AVX2 has no double -> int64 conversion (g++ would do it lane by lane): round toward zero,
+  // then + 0.0 turns trunc's -0.0 (for x in (-1, 0)) into the conversion's +0.0; otherwise exact.
+  return reinterpret_cast<T>(_mm256_round_pd(reinterpret_cast<__m256d>(x),
+                                             _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)) + 0.0;
+#else
   return __builtin_convertvector(__builtin_convertvector(x, Mask), T);
+#endif
 }
 template <class T>
 inline T copysign(T mag, T sgn) {  // std::copysign per lane (bit operations, exact)
@@ -135,6 +164,8 @@ inline void vsincos(T x, T* s, T* c) {  // math::sincos per lane, through sincos
 inline unsigned bits(Mask m) {
 #if defined(__AVX512DQ__)
   return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m));  // one instruction
+#elif defined(__AVX2__)
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(m)));  // one too
 #else
   unsigned b = 0;
   for (int l = 0; l < kLanes; ++l) b |= (m[l] != 0 ? 1u : 0u) << l;  // bound: kLanes

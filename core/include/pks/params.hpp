@@ -88,6 +88,10 @@ struct Params {
   // velocity, position and acceleration boxes (see Controller::nullspace_scale). Off reproduces
   // the authors' behaviour: the sum is clamped joint by joint.
   bool nullspace_within_limits = true;
+  // Use the rollout lanes where the profile has them (Profile::kRolloutLanes). Off runs the same
+  // search one rollout at a time, with the same results bit for bit; the C ABI turns it off
+  // where the lanes do not pay (lanes::kPays).
+  bool rollout_lanes = true;
 
   // Nullspace law (eqs. 9-10) ---------------------------------------------------------------
   double alpha = 0.2;

@@ -3,8 +3,10 @@
 // their discounted return (eq. 12), a rolling window of tau seconds of arms (4.1.1) reused by
 // temporal alignment (eq. 13) and importance sampling (eq. 21).
 //
-// The search is resumable and spends its budget in units: one unit is one rollout step, one
-// re-evaluation of a stored arm, or one VOO draw of a new arm. Between units the caller may
+// The search is resumable and spends its budget in units: one unit is one rollout step (with
+// rollout lanes: one lockstep step of the batch, the first also drawing the batch's random
+// numbers; the batch's other rollouts' units only count), one re-evaluation of a stored arm,
+// or one VOO try of a new arm. Between units the caller may
 // check a deadline. Capacities come from the Profile; nothing is allocated.
 #pragma once
 
@@ -415,7 +417,8 @@ class PrediKCS {
   // closer arm.
   bool in_best_cell(const Vec& x) const {
     const double db = dist2(x.data(), best_target_.data());
-    if constexpr (Profile::kRolloutLanes) return !any_closer_lanes(x, db);
+    if constexpr (Profile::kRolloutLanes)
+      if (p_.rollout_lanes) return !any_closer_lanes(x, db);
     int s = head_ - count_;
     if (s < 0) s += Profile::kMaxArms;
     for (int i = 0; i < count_; ++i) {  // bound: kMaxArms
@@ -610,7 +613,8 @@ class PrediKCS {
   // them, for a robot whose generated code has fk_jacobian_lanes.
   bool lanes_usable() const {
     if constexpr (Profile::kRolloutLanes) {
-      return chain_->model()->fk_jacobian_lanes != nullptr && op_->uses_goals();
+      return p_.rollout_lanes && chain_->model()->fk_jacobian_lanes != nullptr &&
+             op_->uses_goals();
     } else {
       return false;
     }

@@ -105,7 +105,7 @@ class PrediKCT {
     for (int i = 0; i < nodes_used_; ++i) {  // bound: kMaxMc (nodes_used_ grows up to it)
       if constexpr (Profile::kRolloutLanes) {
         // The whole last layer at once, kLanes candidates side by side (the root stays scalar).
-        if (mc_[i].layer == p_.tree_depth - 1 && i > 0 &&
+        if (mc_[i].layer == p_.tree_depth - 1 && i > 0 && p_.rollout_lanes &&
             chain_->model()->fk_jacobian_lanes != nullptr) {
           leaves_in_lanes(i, rng);
           break;

@@ -1,4 +1,6 @@
 // generated from shared/robots/fetch/fetch.urdf (root torso_lift_link, tip gripper_link) by robots/urdf2cpp.py; do not edit
+// SPDX-License-Identifier: MIT AND CC-BY-NC-SA-4.0
+// The kinematic parameters below come from shared/robots/fetch/fetch.urdf (CC-BY-NC-SA-4.0); see NOTICE.
 // Forward kinematics and geometric Jacobian of the chain torso_lift_link -> gripper_link.
 // Layouts (pks/robot_model.hpp): q[kDof]; pos[3]; rot 3x3 column-major; J 6 x kDof
 // column-major, rows vx vy vz wx wy wz in root axes, reference point at the tip origin.

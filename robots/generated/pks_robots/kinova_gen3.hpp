@@ -1,4 +1,6 @@
 // generated from shared/robots/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf (root base_link, tip end_effector_link) by robots/urdf2cpp.py; do not edit
+// SPDX-License-Identifier: MIT AND BSD-3-Clause
+// The kinematic parameters below come from shared/robots/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf (BSD-3-Clause); see NOTICE.
 // Forward kinematics and geometric Jacobian of the chain base_link -> end_effector_link.
 // Layouts (pks/robot_model.hpp): q[kDof]; pos[3]; rot 3x3 column-major; J 6 x kDof
 // column-major, rows vx vy vz wx wy wz in root axes, reference point at the tip origin.

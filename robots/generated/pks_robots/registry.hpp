@@ -1,4 +1,5 @@
 // generated from robots/robots.txt by robots/regen.py; do not edit
+// SPDX-License-Identifier: MIT
 // Every generated robot, chosen by name (RobotModel::name).
 #pragma once
 
