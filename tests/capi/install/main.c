@@ -35,6 +35,12 @@ static int run(pks_cpu_variant_t variant, uint64_t* hash) {
   mem = (void*)(((size_t)raw + pks_controller_align() - 1) & ~(pks_controller_align() - 1));
   if (pks_init(mem, pks_controller_size(cfg.profile), &cfg, &ctl) != PKS_OK) return 13;
   if (pks_get_robot_info(ctl, &info) != PKS_OK) return 14;
+  {
+    /* Two goals, so that the goal model's rollouts (the lanes' work) run. */
+    pks_pose_t g[2] = {{{0.75, 0.0, -0.55}, {0.70710678118654752, 0.0, 0.70710678118654752, 0.0}},
+                       {{0.3, 0.6, -0.5}, {1.0, 0.0, 0.0, 0.0}}};
+    if (pks_set_goals(ctl, g, 2) != PKS_OK) return 20;
+  }
   for (i = 0; i < 1000; ++i) {
     pks_input_t in;
     pks_output_t out;
@@ -56,6 +62,8 @@ static int run(pks_cpu_variant_t variant, uint64_t* hash) {
   }
   if (pks_get_diagnostics(ctl, &d) != PKS_OK || d.steps != 1000) return 17;
   if (d.cpu_variant != (variant == PKS_CPU_AUTO ? pks_cpu_variant_auto() : variant)) return 18;
+  /* The variants with lanes ran them (and the baseline did not): what is compared is real. */
+  if ((d.cpu_variant == PKS_CPU_BASELINE) != (d.lane_batches == 0)) return 21;
   printf("consumer: predikcs %s, variant %-8s %lu cycles, %lu rollouts, %lu lane batches, %d arms "
          "alive, outputs %016llx\n", pks_version_string(), pks_cpu_variant_name(d.cpu_variant),
          (unsigned long)d.steps, (unsigned long)d.rollouts, (unsigned long)d.lane_batches,
