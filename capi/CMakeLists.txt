@@ -27,9 +27,13 @@ if(PKS_CPU_VARIANTS)
   foreach(_v IN ITEMS avx2 avx512)
     if(_v STREQUAL "avx2")
       set(_march x86-64-v3)
+      set(_extra "")
       set(_id 2)
     else()
+      # Loops the compiler vectorises itself (sincos_n over the batch's angles) in 512-bit
+      # registers too, as -march=native does on an AVX-512 CPU (generic tuning prefers 256).
       set(_march x86-64-v4)
+      set(_extra -mprefer-vector-width=512)
       set(_id 3)
     endif()
     add_library(pks_variant_${_v}_objs OBJECT ${_pks_variant_sources})
@@ -41,7 +45,7 @@ if(PKS_CPU_VARIANTS)
     target_compile_definitions(pks_variant_${_v}_objs PRIVATE EIGEN_MPL2_ONLY EIGEN_NO_MALLOC
       EIGEN_DONT_VECTORIZE PKS_VARIANT_ID=${_id} PKS_VARIANT_TABLE=pks_variant_${_v})
     target_compile_options(pks_variant_${_v}_objs PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS}
-      ${PKS_FREESTANDING_FLAGS} -march=${_march} -fvisibility=hidden -fvisibility-inlines-hidden
+      ${PKS_FREESTANDING_FLAGS} -march=${_march} ${_extra} -fvisibility=hidden -fvisibility-inlines-hidden
       $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)  # unique symbols could not be made local
     set(_obj ${CMAKE_CURRENT_BINARY_DIR}/pks_variant_${_v}.o)
     add_custom_command(OUTPUT ${_obj}

@@ -283,15 +283,18 @@ void write(const std::string& path, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: pks-bench-core OUTDIR\n");
+  // --search-only: the search throughput per variant alone (section 2's first part), for
+  // comparing two builds back to back (docs/benchmarks.md); writes nothing.
+  const bool search_only = argc == 3 && std::string(argv[2]) == "--search-only";
+  if (argc != 2 && !search_only) {
+    std::fprintf(stderr, "usage: pks-bench-core OUTDIR [--search-only]\n");
     return 2;
   }
   const std::string out = argv[1];
   Json j;
 
   // 1. Fast path: a populated window (long horizon), then step() with a zero search budget.
-  {
+  if (!search_only) {
     auto c = make(Preset::kPrediKCSLong, 1);
     Vec q = start_pose();
     StepOutput<N> o;
@@ -358,12 +361,13 @@ int main(int argc, char** argv) {
       if (vr.v == chosen) arms = a, steps = s;
     }
     j.add("predikcs_lanes_speedup", arms / arms1);
+    if (search_only) return 0;
     {  // the core linked directly (tools and tests do): the baseline instructions, lanes on
       double ac = 0.0, sc = 0.0;
       throughput<Profile>(&ac, &sc);
       j.add("predikcs_arms_per_s_core_baseline_lanes", ac);
-      std::printf("PrediKCS search, the core's baseline build with its 8 lanes in SSE2: %.0f "
-                  "arms/s\n", ac);
+      std::printf("PrediKCS search, the core linked directly (the tools' build: baseline x86-64, "
+                  "8 lanes in SSE2, unless PKS_NATIVE): %.0f arms/s\n", ac);
     }
     auto c = make(Preset::kPrediKCSLong, 2);
     {
