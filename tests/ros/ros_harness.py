@@ -1,0 +1,132 @@
+"""A real ROS 1 graph for the tests (docs/ros.md): roscore on a free port of 127.0.0.1, nodes
+as child processes in their own process groups, everything killed at the end, also on failure.
+
+Debian's rospy imports only under /usr/bin/python3; the tests run there."""
+import atexit
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+_procs = []
+
+
+def free_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def _kill(p, sig=signal.SIGINT, wait=5.0):
+    if p.poll() is not None:
+        return p.returncode
+    try:
+        os.killpg(p.pid, sig)
+    except ProcessLookupError:
+        return p.returncode
+    try:
+        return p.wait(wait)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        return p.wait()
+
+
+def _cleanup():
+    for p in reversed(_procs):
+        _kill(p, signal.SIGINT, 3.0)
+    del _procs[:]
+
+
+atexit.register(_cleanup)
+signal.signal(signal.SIGTERM, lambda *a: sys.exit(3))
+
+
+class Graph:
+    """roscore and the nodes of one test. Use as a context manager."""
+
+    def __init__(self, bindir, name):
+        self.bindir = bindir
+        self.dir = tempfile.mkdtemp(prefix="pks-ros-%s-" % name)
+        self.port = free_port()
+        self.env = dict(os.environ)
+        self.env.update({
+            "ROS_MASTER_URI": "http://127.0.0.1:%d" % self.port,
+            "ROS_IP": "127.0.0.1",
+            "ROS_HOSTNAME": "127.0.0.1",
+            "ROS_HOME": self.dir,
+            "ROS_LOG_DIR": self.dir,
+        })
+        self.env.pop("ROS_NAMESPACE", None)
+        os.environ.update({k: self.env[k] for k in
+                           ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME", "ROS_HOME", "ROS_LOG_DIR")})
+
+    def __enter__(self):
+        self.core = self.start(["roscore", "-p", str(self.port)], "roscore")
+        import rosgraph
+        t0 = time.time()
+        while True:
+            try:
+                rosgraph.Master("/pks_test").getPid()
+                break
+            except Exception:
+                if time.time() - t0 > 20 or self.core.poll() is not None:
+                    raise RuntimeError("roscore did not start (log: %s/roscore.log)" % self.dir)
+                time.sleep(0.1)
+        return self
+
+    def __exit__(self, *exc):
+        _cleanup()
+        return False
+
+    def start(self, argv, logname):
+        log = open(os.path.join(self.dir, logname + ".log"), "w")
+        p = subprocess.Popen(argv, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                             start_new_session=True, cwd=self.dir)
+        _procs.append(p)
+        return p
+
+    def bin(self, name):
+        return os.path.join(self.bindir, name)
+
+    def log(self, logname):
+        with open(os.path.join(self.dir, logname + ".log")) as f:
+            return f.read()
+
+    def stop(self, p, sig=signal.SIGINT, wait=10.0):
+        rc = _kill(p, sig, wait)
+        if p in _procs:
+            _procs.remove(p)
+        return rc
+
+    def run(self, argv, timeout=60):
+        return subprocess.run(argv, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              timeout=timeout, universal_newlines=True, cwd=self.dir)
+
+    def wait_topic(self, topic, timeout=20.0):
+        """Waits until `topic` has a publisher."""
+        import rosgraph
+        m = rosgraph.Master("/pks_test")
+        t0 = time.time()
+        while time.time() - t0 < timeout:
+            pubs = dict((t, n) for t, n in m.getSystemState()[0])
+            if topic in pubs:
+                return
+            time.sleep(0.05)
+        raise RuntimeError("no publisher of %s after %.0f s" % (topic, timeout))
+
+
+def check(cond, what):
+    if not cond:
+        raise AssertionError(what)
+    print("  ok: " + what)
+    sys.stdout.flush()
+
+
+def cycles_of(msgs):
+    return [json.loads(m.data) for m in msgs]

@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""predikcs_node against a real roscore, the arm simulator and a rospy client (docs/ros.md).
+
+  test_ros_node.py BINDIR PRESET
+
+For one algorithm preset: the arm follows the twist (J qdot = u, checked exactly by pks-ros-check
+on the rosbag-recorded cycle log), the stale stop, the zero-twist stop, MoveIt Servo's interface
+(stamped twists, a zero stamp is stale, a foreign frame is refused, ~status codes), every bad
+joint state refused with the arm at rest and the node still running, stale joint states, a
+gripper goal of any type, and a last zero command at shutdown."""
+import json
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ros_harness import Graph, check  # noqa: E402
+
+BINDIR, PRESET = sys.argv[1], sys.argv[2]
+NODE = "/KCS_Controller"
+ACCEL = 4.0  # the node's accel_limit below (rad/s^2)
+
+
+def main():
+    with Graph(BINDIR, "node-" + PRESET) as g:
+        import rospy
+        from geometry_msgs.msg import Twist, TwistStamped
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Bool, Int8, String, Empty
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        sim = g.start([g.bin("pks_ros_arm_sim"), "__name:=arm_sim"], "arm_sim")
+        node = g.start([g.bin("predikcs_node"), "__name:=KCS_Controller", "_preset:=" + PRESET,
+                        "_publish_cycle_log:=true", "_idle_search:=false", "_accel_limit:=%g" % ACCEL,
+                        "_search_budget_ns:=2000000", "_search_budget_units:=2000"], "node")
+        bag = os.path.join(g.dir, "cycles.bag")
+        g.wait_topic(NODE + "/cycle")
+        rec = g.start(["rosbag", "record", "-O", bag, NODE + "/cycle", "/joint_commands",
+                       NODE + "/status"], "record")
+
+        rospy.init_node("pks_test_client", anonymous=True, disable_signals=True)
+        cmds, cycles, status, diags = [], [], [], []
+        rospy.Subscriber("/joint_commands", JointState, lambda m: cmds.append((time.time(), m)), queue_size=1000)
+        rospy.Subscriber(NODE + "/cycle", String, lambda m: cycles.append((time.time(), json.loads(m.data))), queue_size=1000)
+        rospy.Subscriber(NODE + "/status", Int8, lambda m: status.append(m.data), queue_size=1000)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: diags.append(m), queue_size=100)
+        twist_pub = rospy.Publisher("/teleop_commands", Twist, queue_size=10)
+        servo_pub = rospy.Publisher(NODE + "/delta_twist_cmds", TwistStamped, queue_size=10)
+        js_pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
+        pause_pub = rospy.Publisher("/arm_sim/pause", Bool, queue_size=1, latch=True)
+        grip_pub = rospy.Publisher("/gripper_controller/gripper_action/goal", Empty, queue_size=1)
+        time.sleep(1.5)  # rosbag record and the subscriptions connect
+
+        def twist(vx=0.0, wz=0.0):
+            t = Twist()
+            t.linear.x = vx
+            t.angular.z = wz
+            return t
+
+        def send(make, seconds, hz=50.0):
+            t_end = time.time() + seconds
+            while time.time() < t_end:
+                make()
+                time.sleep(1.0 / hz)
+
+        def since(t0):
+            return [c for (t, c) in cycles if t >= t0]
+
+        def last_cmd_zero():
+            return all(v == 0.0 for v in cmds[-1][1].velocity)
+
+        # 1. The arm follows the operator's twist (checked exactly later on the recorded bag).
+        t0 = time.time()
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 1.0)
+        moving = [c for c in since(t0) if c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"])]
+        check(len(moving) > 50, "a twist moves the arm (%d moving cycles)" % len(moving))
+        # 2. Stale stop: the operator falls silent; after 0.25 s the arm ramps to rest.
+        t1 = time.time()
+        time.sleep(0.8)
+        st = [c for c in since(t1) if c["flags"][0] & 4]
+        check(len(st) > 10, "silent operator: stale cycles (%d)" % len(st))
+        check(last_cmd_zero(), "stale: the arm is at rest (last command zero)")
+        # 3. Zero twist: zero at once, while the twist is fresh.
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
+        t2 = time.time()
+        send(lambda: twist_pub.publish(twist()), 0.3)
+        zt = [c for c in since(t2 + 0.05)]
+        check(len(zt) > 10 and all(c["flags"][0] & 8 and c["status"][0] == 0 and
+                                   all(x == 0.0 for x in c["out"]) for c in zt),
+              "zero twist: every cycle commands exactly zero (%d cycles)" % len(zt))
+        # 4. MoveIt Servo's interface: stamped twists move the arm, a zero stamp is stale, a
+        #    foreign frame is refused.
+        def servo(frame, stamp_now=True, vx=0.03):
+            m = TwistStamped()
+            m.header.frame_id = frame
+            if stamp_now:
+                m.header.stamp = rospy.Time.now()
+            m.twist.linear.x = vx
+            servo_pub.publish(m)
+        t3 = time.time()
+        send(lambda: servo("torso_lift_link"), 0.5)
+        mv = [c for c in since(t3 + 0.1) if any(abs(x) > 1e-6 for x in c["out"]) and c["flags"][0] & 4 == 0]
+        check(len(mv) > 10, "~delta_twist_cmds moves the arm (%d cycles)" % len(mv))
+        check(0 in status[-30:] or 1 in status[-30:], "~status reports Servo's codes 0/1 while moving")
+        t4 = time.time()
+        send(lambda: servo("torso_lift_link", stamp_now=False), 0.6)
+        zs = since(t4 + 0.05)
+        check(all(c["flags"][0] & 4 for c in zs) and last_cmd_zero(),
+              "a zero stamp counts as stale: ramp to rest (%d cycles)" % len(zs))
+        send(lambda: servo("torso_lift_link"), 0.3)
+        t5 = time.time()
+        send(lambda: servo("base_link"), 0.3)
+        fr = since(t5 + 0.05)
+        check(len(fr) > 5 and all(c["status"][0] == -104 and all(x == 0.0 for x in c["out"]) for c in fr),
+              "a twist in a foreign frame is refused, zero commanded (%d cycles)" % len(fr))
+        check(-1 in status[-10:], "~status is -1 (invalid) for a refused command")
+        # 5. Bad joint states, each refused with the arm at rest; the node keeps running.
+        pause_pub.publish(Bool(True))
+        time.sleep(0.1)
+        names = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint",
+                 "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint"]
+        q0 = [0.0, -1.0, 0.0, 0.95, 0.0, 1.06, 0.0]
+        bad = {
+            "NaN position": (names, [q0[0], float("nan")] + q0[2:], -104),
+            "missing joint": (names[:6], q0[:6], -102),
+            "wrong size": (names, q0[:6], -102),
+            "duplicated joint": (names + names[:1], q0 + q0[:1], -102),
+            "NaN velocity": (names, q0, -104),
+        }
+        for what, (nm, pos, code) in bad.items():
+            def pub_bad():
+                m = JointState()
+                m.header.stamp = rospy.Time.now()
+                m.name = nm
+                m.position = pos
+                if what == "NaN velocity":
+                    m.velocity = [0.0] * 6 + [float("nan")]
+                js_pub.publish(m)
+                twist_pub.publish(twist(vx=0.03))
+            tb = time.time()
+            send(pub_bad, 0.35, hz=100.0)
+            cs = since(tb + 0.1)
+            check(len(cs) > 5 and all(c["status"][0] == code and all(x == 0.0 for x in c["out"]) for c in cs),
+                  "%s: refused (%d), zero commanded (%d cycles)" % (what, code, len(cs)))
+        check(node.poll() is None, "the node keeps running after bad joint states")
+        pause_pub.publish(Bool(False))
+        tg = time.time()
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.6)
+        check(any(c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"]) for c in since(tg + 0.2)),
+              "good joint states again: the arm moves again")
+        # 6. Stale joint states (a dead driver): the arm ramps to rest within the accel limit.
+        pause_pub.publish(Bool(True))
+        ts = time.time()
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.8)
+        sj = since(ts + 0.35)
+        check(len(sj) > 10 and all(c["flags"][0] & 4 for c in sj) and last_cmd_zero(),
+              "stale joint states: stale ramp to rest (%d cycles)" % len(sj))
+        pause_pub.publish(Bool(False))
+        # 7. A gripper goal of any type resets the belief (counted by the node).
+        grip_pub.publish(Empty())
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
+        check(any(c["gripper_events"][0] >= 1 for c in since(ts)), "a gripper goal (std_msgs/Empty) reaches pks_step")
+        time.sleep(1.1)
+        d = diags[-1].status[0]
+        kv = dict((x.key, x.value) for x in d.values)
+        check(int(kv["joint_states_refused"]) >= 10 and int(kv["nan_inputs"]) >= 10 and
+              int(kv["twists_refused_frame"]) >= 5 and int(kv["guard_faults"]) == 0 and
+              int(kv["gripper_events"]) >= 1,
+              "/diagnostics counts the refusals (%s joint states, %s NaN, %s frames), 0 guard faults" %
+              (kv["joint_states_refused"], kv["nan_inputs"], kv["twists_refused_frame"]))
+        # 8. Shutdown while moving: the last command is zero.
+        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.5)
+        check(not last_cmd_zero(), "moving before shutdown")
+        n_before = len(cmds)
+        rc = g.stop(node)
+        time.sleep(0.3)
+        check(rc == 0, "the node exits 0 on SIGINT")
+        check(len(cmds) > n_before and last_cmd_zero(), "shutdown: the last command is zero")
+        g.stop(rec)
+        g.stop(sim)
+        r = g.run([g.bin("pks-ros-check"), bag, "--follow", "--accel", str(ACCEL), "--period", "0.01",
+                   "--min-checked", "30"])
+        print(r.stdout.strip())
+        check(r.returncode == 0, "pks-ros-check --follow on the rosbag-recorded cycles")
+    print("test_ros_node %s: passed" % PRESET)
+
+
+if __name__ == "__main__":
+    main()
