@@ -50,7 +50,11 @@ def main():
         js_pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
         pause_pub = rospy.Publisher("/arm_sim/pause", Bool, queue_size=1, latch=True)
         grip_pub = rospy.Publisher("/gripper_controller/gripper_action/goal", Empty, queue_size=1)
-        time.sleep(1.5)  # rosbag record and the subscriptions connect
+        t_wait = time.time()  # rosbag record and our subscriptions connect
+        while (len(cycles) < 5 or twist_pub.get_num_connections() < 1 or js_pub.get_num_connections() < 2 or
+               servo_pub.get_num_connections() < 1) and time.time() - t_wait < 20:
+            time.sleep(0.05)
+        time.sleep(0.3)
 
         def twist(vx=0.0, wz=0.0):
             t = Twist()
@@ -161,8 +165,7 @@ def main():
         grip_pub.publish(Empty())
         send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
         check(any(c["gripper_events"][0] >= 1 for c in since(ts)), "a gripper goal (std_msgs/Empty) reaches pks_step")
-        time.sleep(1.1)
-        d = diags[-1].status[0]
+        d = diags[-1].status[0]  # at most 1 s old: after the bad joint states (1.8 s ago)
         kv = dict((x.key, x.value) for x in d.values)
         check(int(kv["joint_states_refused"]) >= 10 and int(kv["nan_inputs"]) >= 10 and
               int(kv["twists_refused_frame"]) >= 5 and int(kv["guard_faults"]) == 0 and
