@@ -51,7 +51,7 @@ def main():
         pause_pub = rospy.Publisher("/arm_sim/pause", Bool, queue_size=1, latch=True)
         grip_pub = rospy.Publisher("/gripper_controller/gripper_action/goal", Empty, queue_size=1)
         t_wait = time.time()  # rosbag record and our subscriptions connect
-        while (len(cycles) < 5 or twist_pub.get_num_connections() < 1 or js_pub.get_num_connections() < 2 or
+        while (len(cycles) < 5 or twist_pub.get_num_connections() < 1 or js_pub.get_num_connections() < 1 or
                servo_pub.get_num_connections() < 1) and time.time() - t_wait < 20:
             time.sleep(0.05)
         time.sleep(0.3)

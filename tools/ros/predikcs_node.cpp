@@ -57,9 +57,15 @@ struct ParamError {
   throw ParamError{param, what};
 }
 
+// Exact (17 digits: the JSON of the cycle log round-trips) and short (messages).
 std::string num(double x) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+std::string shortnum(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", x);
   return b;
 }
 
@@ -113,7 +119,7 @@ class Node {
       if (!pn_.getParam(k, iv)) param_fail(k, "is not a number");
       v = iv;
     }
-    if (!(v >= lo && v <= hi)) param_fail(k, num(v) + " is outside [" + num(lo) + ", " + num(hi) + "]");
+    if (!(v >= lo && v <= hi)) param_fail(k, shortnum(v) + " is outside [" + shortnum(lo) + ", " + shortnum(hi) + "]");
     return v;
   }
   int get_int(const std::string& k, int def, int lo, int hi) const {
@@ -353,8 +359,16 @@ void Node::configure() {
     const std::string down = "joint" + std::to_string(i) + "_pos_down_limit";
     const std::string vel = "joint" + std::to_string(i) + "_vel_limit";
     if (bounded) {
-      L.upper = std::min(L.upper, get_double(up, U.upper, U.lower, U.upper));
-      L.lower = std::max(L.lower, get_double(down, U.lower, U.lower, U.upper));
+      // The authors' limits differ from the URDF's by rounding (shoulder_lift 1.51844 against
+      // 1.518): up to kLimitSlack wider is taken as the URDF's, with a warning; more is refused.
+      const double kLimitSlack = 1e-3;
+      const double u = get_double(up, U.upper, U.lower, U.upper + kLimitSlack);
+      const double d = get_double(down, U.lower, U.lower - kLimitSlack, U.upper);
+      if (u > U.upper || d < U.lower)
+        ROS_WARN("predikcs_node: %s [%g, %g] is wider than the URDF's [%g, %g] by rounding: the URDF's is used",
+                 name.c_str(), d, u, U.lower, U.upper);
+      L.upper = std::min(L.upper, u);
+      L.lower = std::max(L.lower, d);
       if (!(L.lower <= L.upper)) param_fail(down, "above " + up);
     } else if (has(up) || has(down)) {
       // The authors write a large number for a continuous joint; accept only "no limit".

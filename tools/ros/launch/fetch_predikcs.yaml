@@ -1,7 +1,9 @@
 # The authors' PrediKCS parameters for the Fetch (names of their launch files; values from
 # /work/shared/notes/original-implementation.md), loaded into the node's private namespace.
 # Joint order and names are theirs (joint{i}_*, i from 0). Position limits may only narrow the
-# URDF's (wrist_flex: the URDF's 2.16, not their 2.18166); continuous joints have none.
+# URDF's, up to 1e-3 rad of rounding (their shoulder_lift 1.51844 against the URDF's 1.518 is
+# taken as the URDF's); their wrist_flex 2.18166 is 0.02 rad wider than the URDF's 2.16 and would
+# be refused, so the URDF's value stands here. Continuous joints have none.
 planning_root_link: torso_lift_link
 planning_tip_link: gripper_link
 number_of_joints: 7
@@ -12,12 +14,12 @@ joint3_name: elbow_flex_joint
 joint4_name: forearm_roll_joint
 joint5_name: wrist_flex_joint
 joint6_name: wrist_roll_joint
-joint0_pos_up_limit: 1.6
-joint0_pos_down_limit: -1.6
+joint0_pos_up_limit: 1.6057
+joint0_pos_down_limit: -1.6057
 joint1_pos_up_limit: 1.51844
 joint1_pos_down_limit: -1.22173
-joint3_pos_up_limit: 2.25
-joint3_pos_down_limit: -2.25
+joint3_pos_up_limit: 2.25147
+joint3_pos_down_limit: -2.25147
 joint5_pos_up_limit: 2.16
 joint5_pos_down_limit: -2.16
 joint0_vel_limit: 0.7

@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""The authors' launch-file parameters start predikcs_node and produce a run; bad parameters
+stop it at start with a message naming the parameter (docs/ros.md).
+
+  test_ros_authors_params.py BINDIR ROS_PACKAGE_DIR
+
+roslaunch (ROS_PACKAGE_PATH=build/ros) starts tools/ros/launch/fetch.launch with sim:=true: the
+node as KCS_Controller with fetch_predikcs.yaml (the authors' names, values from the facts in
+../shared/notes), the arm simulator; `rostopic pub` drives it, `rostopic echo` reads it."""
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ros_harness import Graph, check  # noqa: E402
+
+BINDIR, PKGDIR = sys.argv[1], sys.argv[2]
+
+
+def main():
+    with Graph(BINDIR, "authors") as g:
+        g.env["ROS_PACKAGE_PATH"] = PKGDIR
+        launch = g.start(["roslaunch", "--wait", "predikcs_ros", "fetch.launch", "sim:=true"], "roslaunch")
+        g.wait_topic("/joint_commands", 30)
+        r = g.run(["rosparam", "get", "/KCS_Controller/voo_spec/tau"])
+        check(r.stdout.strip() == "30", "roslaunch loaded the authors' YAML (voo_spec/tau = %s)" % r.stdout.strip())
+        pub = g.start(["rostopic", "pub", "-r", "50", "/teleop_commands", "geometry_msgs/Twist",
+                       "{linear: {x: 0.0, y: 0.0, z: 0.03}}"], "rostopic-pub")
+        time.sleep(1.5)
+        r = g.run(["rostopic", "echo", "-n", "1", "--noarr", "/predikct"], timeout=20)
+        check(r.returncode == 0 and "data" in r.stdout, "the authors' recording topic predikct is published")
+        r = g.run(["rostopic", "echo", "-n", "1", "/joint_commands/velocity"], timeout=20)
+        v = [float(x) for x in r.stdout.split("---")[0].strip().strip("[]").split(",")]
+        check(len(v) == 7 and any(abs(x) > 1e-4 for x in v), "rostopic: the arm moves (%s)" % v)
+        lim = [0.7, 0.7, 0.8, 0.8, 0.8, 1.3, 1.3]
+        check(all(abs(x) <= l + 1e-12 for x, l in zip(v, lim)), "within the authors' velocity limits")
+        r = g.run(["rostopic", "echo", "-n", "1", "/KCS_Controller/status"], timeout=20)
+        check("data:" in r.stdout, "~status is published (%s)" % r.stdout.split("\n")[0])
+        g.stop(pub)
+        g.stop(launch)
+        log = g.log("roslaunch")
+        check("2 goals" in log and "gripper_link" in log and "preset predikcs_on_robot" in log,
+              "the node started with the authors' goals, tip and preset")
+
+        # Bad parameters: the node stops at start, naming the parameter.
+        base = [g.bin("predikcs_node"), "__name:=KCS_Controller"]
+        cases = [
+            (["_algorithm:=predikcx"], "/KCS_Controller/algorithm"),
+            (["_joint3_name:=elbow_joint"], "/KCS_Controller/joint3_name"),
+            (["_voo_spec/uniform_sample_prob:=1.5"], "/KCS_Controller/voo_spec/uniform_sample_prob"),
+            (["_joint5_pos_up_limit:=2.18166"], "/KCS_Controller/joint5_pos_up_limit"),
+            (["_number_of_joints:=8"], "/KCS_Controller/number_of_joints"),
+            (["_num_goals:=2"], "/KCS_Controller/goal_2"),
+            (["_planning_tip_link:=tool0"], "/KCS_Controller/planning_tip_link"),
+            (["_user_model:=oracle"], "/KCS_Controller/user_model"),
+        ]
+        for args, name in cases:
+            g.run(["rosparam", "delete", "/KCS_Controller"])  # _name:= values stay on the server
+            if "_num_goals:=2" in args:  # roscpp's _name:= takes scalars only: the list by rosparam
+                g.run(["rosparam", "set", "/KCS_Controller/goal_1", "[0.3, -0.6, 0, 1.4, 0, 0.8, 0]"])
+            r = g.run(base + args, timeout=30)
+            check(r.returncode == 2 and ("parameter " + name) in r.stdout,
+                  "%s stops the node: %s" % (" ".join(args), r.stdout.strip().split("\n")[-1]))
+    print("test_ros_authors_params: passed")
+
+
+if __name__ == "__main__":
+    main()
