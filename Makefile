@@ -12,6 +12,8 @@
 #   make can-demo  the closed teleoperation loop on CAN, then its frames decoded
 #   make embedded  the core and C ABI built for a Cortex-M7, run under qemu, compared bit for bit
 #                with the host, measured into docs/embedded.md; its check is part of make test
+#   make ros-demo  roscore, predikcs_node, the arm simulator and a scripted twist sequence; prints
+#                what the arm did, leaves the bag in build/ros-demo/ (docs/ros.md)
 #   make tune    tunes PrediKCS's reward weights offline (Ceres) and compares them with the
 #                paper's on held-out scenarios: build/tune/report.json (docs/tuning.md)
 JOBS ?= $(shell nproc)
@@ -25,7 +27,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
 	bench clean regen \
-	can-test can-demo embedded tune
+	can-test can-demo embedded tune ros-demo ros-jitter
 
 all: build
 
@@ -46,6 +48,10 @@ $(ASAN_BUILD)/CMakeCache.txt:
 test-release: build
 	@tools/deps.sh can
 	@tools/deps.sh embedded
+	@tools/deps.sh ros
+	@# configure again: finds ROS if deps.sh has just installed it (tools/ros, tests/ros)
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
@@ -82,6 +88,20 @@ can-test: build
 can-demo: build
 	@tools/deps.sh can
 	tests/can/run-can-kernel-tests.sh --build $(BUILD) --demo
+
+# ROS 1 (docs/ros.md): the demo, and the loop-timing measurement behind docs/ros.md's jitter table.
+ros-demo: build
+	@tools/deps.sh ros
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target pks_ros
+	/usr/bin/python3 $(BUILD)/bin/pks-ros-demo --bin $(BUILD)/bin --out $(BUILD)/ros-demo
+
+ROS_JITTER_SECONDS ?= 60
+ros-jitter: build
+	@tools/deps.sh ros
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target pks_ros
+	/usr/bin/python3 $(BUILD)/bin/pks-ros-jitter --bin $(BUILD)/bin --out $(BUILD)/ros-jitter --seconds $(ROS_JITTER_SECONDS)
 
 # The firmware build is build/embedded (cross toolchain from tools/deps.sh embedded); the host
 # twins and the instruction-counting qemu plugin come from the normal build.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages a make target needs, only those that are missing.
-# Usage: tools/deps.sh GROUP...   (groups: build test bench demo study embedded can)
+# Usage: tools/deps.sh GROUP...   (groups: build test bench demo study embedded can ros)
 # Checks each with `dpkg -s`; runs one `apt-get update` before the first install; uses sudo only
 # when not root. Never touches a package that is already installed.
 set -euo pipefail
@@ -24,6 +24,11 @@ PKGS[study]="libceres-dev python3-numpy python3-scipy python3-matplotlib"
 # firmware links no C++ runtime) and the emulator that runs the firmware.
 PKGS[embedded]="gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi \
 libstdc++-arm-none-eabi-dev qemu-system-arm"
+# predikcs_node and its tests (tools/ros, tests/ros, make ros-demo): Debian's ROS 1 (roscore comes
+# with python3-roslaunch; rosbag/rostopic/rosparam command-line tools and their Python modules).
+PKGS[ros]="ros-core libroscpp-dev libtopic-tools-dev libsensor-msgs-dev libgeometry-msgs-dev \
+libstd-msgs-dev libdiagnostic-msgs-dev python3-rospy python3-rosbag python3-rostopic python3-roslaunch \
+python3-rosparam python3-sensor-msgs python3-geometry-msgs python3-std-msgs python3-diagnostic-msgs"
 
 want=()
 for g in "$@"; do

@@ -14,8 +14,8 @@ import os
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ros_harness import Graph, check  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "ros"))
+from pks_ros_graph import Graph, check  # noqa: E402
 
 BINDIR, PRESET = sys.argv[1], sys.argv[2]
 NODE = "/KCS_Controller"

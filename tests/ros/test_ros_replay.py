@@ -16,8 +16,8 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ros_harness import Graph, check  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "ros"))
+from pks_ros_graph import Graph, check  # noqa: E402
 
 BINDIR, RECORDING = sys.argv[1], sys.argv[2]
 KIND = "predikcs-long"  # pks-replay's name; the node's preset predikcs_long

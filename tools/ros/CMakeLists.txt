@@ -37,7 +37,7 @@ target_compile_options(pks-ros-check PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})
 # the node with ROS_PACKAGE_PATH=build/ros (no catkin workspace).
 set(_pkg ${CMAKE_BINARY_DIR}/ros/predikcs_ros)
 set(_outs)
-foreach(_s pks-ros-twist-bag pks-ros-demo pks-ros-jitter)
+foreach(_s pks-ros-twist-bag pks-ros-demo pks-ros-jitter pks_ros_graph.py)
   add_custom_command(OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_s}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${_s} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_s}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_s})
