@@ -11,7 +11,10 @@
 //
 // Threads: one. Callbacks run from ros::spinOnce() in the loop, between library calls, so the
 // controller is never entered concurrently.
+#include <dirent.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
@@ -194,6 +197,7 @@ class Node {
   bool publish_array_ = false, publish_recording_ = false, publish_cycle_ = false;
   std::vector<std::string> frames_;  // accepted TwistStamped frame ids ("" always)
   std::string timing_file_;
+  int sched_priority_ = 0;  // > 0: SCHED_FIFO at this priority, memory locked (needs the right)
 
   // Latest inputs. The joint state is kept as the library will see it (dof as found).
   bool have_js_ = false;
@@ -414,6 +418,7 @@ void Node::configure() {
   publish_recording_ = get_bool("publish_recording", false);
   publish_cycle_ = get_bool("publish_cycle_log", false);
   timing_file_ = get_string("timing_file", "");
+  sched_priority_ = get_int("sched_fifo_priority", 0, 0, 99);
   if (!timing_file_.empty()) timing_.reserve(static_cast<size_t>(3600.0 / period_s_));
 
   // Topics: the authors' (relative, so their launch files' remaps apply), Servo's (private).
@@ -714,6 +719,26 @@ void Node::write_timing() const {
 
 void Node::run() {
   const bool sim = ros::Time::isSimTime();
+  if (sched_priority_ > 0) {
+    // Every thread of the process (Linux sets it per thread): the loop and roscpp's transport
+    // threads, which carry the loop's messages. Refused without CAP_SYS_NICE: a warning.
+    struct sched_param sp;
+    sp.sched_priority = sched_priority_;
+    int set = 0, failed = 0;
+    if (DIR* d = opendir("/proc/self/task")) {
+      while (struct dirent* e = readdir(d)) {
+        if (e->d_name[0] == '.') continue;
+        if (sched_setscheduler(static_cast<pid_t>(std::atoi(e->d_name)), SCHED_FIFO, &sp) == 0) ++set;
+        else ++failed;
+      }
+      closedir(d);
+    }
+    if (failed > 0 || set == 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      ROS_WARN("predikcs_node: SCHED_FIFO %d on %d of %d threads, mlockall: %s", sched_priority_, set,
+               set + failed, std::strerror(errno));
+    else
+      ROS_INFO("predikcs_node: SCHED_FIFO priority %d on %d threads, memory locked", sched_priority_, set);
+  }
   // Simulated time: wait for the first /clock.
   while (!g_stop && ros::ok() && ros::Time::now().isZero()) {
     ros::spinOnce();
