@@ -165,13 +165,18 @@ def main():
         grip_pub.publish(Empty())
         send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
         check(any(c["gripper_events"][0] >= 1 for c in since(ts)), "a gripper goal (std_msgs/Empty) reaches pks_step")
-        d = diags[-1].status[0]  # at most 1 s old: after the bad joint states (1.8 s ago)
-        kv = dict((x.key, x.value) for x in d.values)
+        def last_diag():
+            return dict((x.key, x.value) for x in diags[-1].status[0].values)
+        td = time.time()  # /diagnostics comes at 1 Hz: wait for one after the gripper goal
+        while int(last_diag()["gripper_events"]) < 1 and time.time() - td < 3.0:
+            time.sleep(0.05)
+        kv = last_diag()
         check(int(kv["joint_states_refused"]) >= 10 and int(kv["nan_inputs"]) >= 10 and
               int(kv["twists_refused_frame"]) >= 5 and int(kv["guard_faults"]) == 0 and
               int(kv["gripper_events"]) >= 1,
-              "/diagnostics counts the refusals (%s joint states, %s NaN, %s frames), 0 guard faults" %
-              (kv["joint_states_refused"], kv["nan_inputs"], kv["twists_refused_frame"]))
+              "/diagnostics counts the refusals (%s joint states, %s NaN, %s frames), %s gripper events, "
+              "0 guard faults" % (kv["joint_states_refused"], kv["nan_inputs"], kv["twists_refused_frame"],
+                                  kv["gripper_events"]))
         # 8. Shutdown while moving: the last command is zero.
         send(lambda: twist_pub.publish(twist(vx=0.03)), 0.5)
         check(not last_cmd_zero(), "moving before shutdown")
@@ -182,8 +187,10 @@ def main():
         check(len(cmds) > n_before and last_cmd_zero(), "shutdown: the last command is zero")
         g.stop(rec)
         g.stop(sim)
+        # The damped preset's law is damped least squares (lambda 0.05, docs/c-api.md).
+        damping = ["--damping", "0.05"] if PRESET == "damped" else []
         r = g.run([g.bin("pks-ros-check"), bag, "--follow", "--accel", str(ACCEL), "--period", "0.01",
-                   "--min-checked", "30"])
+                   "--min-checked", "30"] + damping)
         print(r.stdout.strip())
         check(r.returncode == 0, "pks-ros-check --follow on the rosbag-recorded cycles")
     print("test_ros_node %s: passed" % PRESET)

@@ -1,10 +1,11 @@
 // pks-ros-check: checks a bag recorded (rosbag record) from predikcs_node's cycle log
 // (~cycle, std_msgs/String JSON: every input pks_step saw and its output, 17 digits), docs/ros.md.
 //
-//   pks-ros-check BAG --follow [--robot NAME] [--accel A --period P] [--min-checked N]
+//   pks-ros-check BAG --follow [--robot NAME] [--accel A --period P] [--min-checked N] [--damping L]
 //       every successful cycle's guarantees, as seen from outside: with no flag that changes the
 //       task part (saturation, damping, stale, zero twist, outside a limit, acceleration limit)
-//       J(q) qdot equals the operator's twist (1e-9); a zero twist gives exactly zero; a stale
+//       J(q) qdot equals the operator's twist (1e-9; with --damping, the damped least-squares
+//       law's J J^T (J J^T + L^2 I)^-1 u); a zero twist gives exactly zero; a stale
 //       twist never speeds a joint up, never reverses it, and slows it by at most accel x period;
 //       a refused cycle commands exactly zero. Prints counts; exit 1 on any violation.
 //   pks-ros-check BAG --replay KIND --seed S --period P [--recording ORIGINAL.bag]
@@ -81,11 +82,32 @@ std::vector<Cycle> read_cycles(const std::string& path) {
 
 void usage() {
   std::fprintf(stderr,
-               "usage: pks-ros-check BAG --follow [--robot NAME] [--accel A] [--period P] [--min-checked N]\n"
+               "usage: pks-ros-check BAG --follow [--robot NAME] [--accel A] [--period P] [--min-checked N] [--damping L]\n"
                "       pks-ros-check BAG --replay KIND --seed S --period P [--recording BAG]\n");
 }
 
-int follow(const std::vector<Cycle>& cs, const std::string& robot, double accel, double period, long min_checked) {
+// x = A^-1 b for a 6x6 symmetric positive definite A (Gaussian elimination with pivoting).
+void solve6(double A[6][6], double b[6]) {
+  for (int c = 0; c < 6; ++c) {
+    int p = c;
+    for (int r = c + 1; r < 6; ++r)
+      if (std::fabs(A[r][c]) > std::fabs(A[p][c])) p = r;
+    std::swap(A[c], A[p]);
+    std::swap(b[c], b[p]);
+    for (int r = c + 1; r < 6; ++r) {
+      const double f = A[r][c] / A[c][c];
+      for (int k = c; k < 6; ++k) A[r][k] -= f * A[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = 5; c >= 0; --c) {
+    for (int k = c + 1; k < 6; ++k) b[c] -= A[c][k] * b[k];
+    b[c] /= A[c][c];
+  }
+}
+
+int follow(const std::vector<Cycle>& cs, const std::string& robot, double accel, double period, long min_checked,
+           double damping) {
   pks_config_t cfg;
   if (pks_config_default(&cfg, PKS_PRESET_MIN_NORM, robot.c_str()) != PKS_OK) throw std::runtime_error("unknown robot " + robot);
   cfg.profile = PKS_PROFILE_MCU;
@@ -125,11 +147,26 @@ int follow(const std::vector<Cycle>& cs, const std::string& robot, double accel,
       if (pks_jacobian(ctl, c.q, J) != PKS_OK) {
         fail("pks_jacobian refused q");
       } else {
+        // The task velocity the law owes: u, or for damped least squares (an independent
+        // statement of it) J J^T (J J^T + lambda^2 I)^-1 u.
+        double want[6];
+        std::copy(c.twist, c.twist + 6, want);
+        if (damping > 0.0) {
+          double A[6][6], y[6];
+          for (int r = 0; r < 6; ++r)
+            for (int k = 0; k < 6; ++k) {
+              A[r][k] = r == k ? damping * damping : 0.0;
+              for (int j = 0; j < 7; ++j) A[r][k] += J[6 * j + r] * J[6 * j + k];
+            }
+          std::copy(c.twist, c.twist + 6, y);
+          solve6(A, y);  // y = (J J^T + l^2 I)^-1 u; want = u - l^2 y
+          for (int r = 0; r < 6; ++r) want[r] = c.twist[r] - damping * damping * y[r];
+        }
         double e = 0.0, un = 0.0;
         for (int r = 0; r < 6; ++r) {
           double t = 0.0;
           for (int j = 0; j < 7; ++j) t += J[6 * j + r] * c.out[j];
-          e = std::max(e, std::fabs(t - c.twist[r]));
+          e = std::max(e, std::fabs(t - want[r]));
           un = std::max(un, std::fabs(c.twist[r]));
         }
         worst = std::max(worst, e);
@@ -224,7 +261,7 @@ int main(int argc, char** argv) {
   }
   const std::string bag = argv[1];
   std::string mode, kind, robot = "fetch_gripper", recording;
-  double accel = 0.0, period = 0.01;
+  double accel = 0.0, period = 0.01, damping = 0.0;
   unsigned long long seed = 1;
   long min_checked = 1;
   for (int i = 2; i < argc; ++i) {
@@ -244,6 +281,7 @@ int main(int argc, char** argv) {
     else if (a == "--accel") accel = std::atof(val().c_str());
     else if (a == "--period") period = std::atof(val().c_str());
     else if (a == "--seed") seed = std::strtoull(val().c_str(), nullptr, 10);
+    else if (a == "--damping") damping = std::atof(val().c_str());
     else if (a == "--min-checked") min_checked = std::atol(val().c_str());
     else if (a == "--recording") recording = val();
     else {
@@ -253,7 +291,7 @@ int main(int argc, char** argv) {
   }
   try {
     const std::vector<Cycle> cs = read_cycles(bag);
-    if (mode == "follow") return follow(cs, robot, accel, period, min_checked);
+    if (mode == "follow") return follow(cs, robot, accel, period, min_checked, damping);
     if (mode == "replay") return replay(cs, kind, seed, period, recording);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pks-ros-check: %s\n", e.what());
