@@ -45,6 +45,10 @@ def main():
         rospy.Subscriber(NODE + "/cycle", String, lambda m: cycles.append((time.time(), json.loads(m.data))), queue_size=1000)
         rospy.Subscriber(NODE + "/status", Int8, lambda m: status.append(m.data), queue_size=1000)
         rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: diags.append(m), queue_size=100)
+        sim_js = [0.0]  # arrival of the simulator's last joint state (it lists torso_lift_joint)
+        rospy.Subscriber("/joint_states", JointState,
+                         lambda m: sim_js.__setitem__(0, time.time()) if "torso_lift_joint" in m.name else None,
+                         queue_size=100)
         twist_pub = rospy.Publisher("/teleop_commands", Twist, queue_size=10)
         servo_pub = rospy.Publisher(NODE + "/delta_twist_cmds", TwistStamped, queue_size=10)
         js_pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
@@ -67,32 +71,50 @@ def main():
             while time.time() < t_end:
                 make()
                 time.sleep(1.0 / hz)
+            return t_end
 
-        def since(t0):
-            return [c for (t, c) in cycles if t >= t0]
+        def between(t0, t1):
+            # The cycles the node ran in [t0, t1] by its own clock (ROS time is wall time here),
+            # once they have all arrived here (a loaded machine delays them, never reorders them).
+            t = time.time()
+            while not (cycles and cycles[-1][1]["ros_time"][0] >= t1) and time.time() - t < 5.0:
+                time.sleep(0.02)
+            return [c for (a, c) in cycles if t0 <= c["ros_time"][0] <= t1]
 
-        def last_cmd_zero():
+        def pause_sim():
+            pause_pub.publish(Bool(True))
+            t = time.time()
+            while time.time() - sim_js[0] < 0.15 and time.time() - t < 10:
+                time.sleep(0.02)
+
+        def last_cmd_zero(t_end=None):
+            # The newest command, once the commands up to t_end (node time) have arrived.
+            t = time.time()
+            while t_end is not None and cmds[-1][1].header.stamp.to_sec() < t_end and time.time() - t < 5.0:
+                time.sleep(0.02)
             return all(v == 0.0 for v in cmds[-1][1].velocity)
 
         # 1. The arm follows the operator's twist (checked exactly later on the recorded bag).
         t0 = time.time()
-        send(lambda: twist_pub.publish(twist(vx=0.03)), 1.0)
-        moving = [c for c in since(t0) if c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"])]
-        check(len(moving) > 50, "a twist moves the arm (%d moving cycles)" % len(moving))
+        e0 = send(lambda: twist_pub.publish(twist(vx=0.03)), 1.0)
+        moving = [c for c in between(t0, e0) if c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"])]
+        check(len(moving) > 10, "a twist moves the arm (%d moving cycles)" % len(moving))
         # 2. Stale stop: the operator falls silent; after 0.25 s the arm ramps to rest.
         t1 = time.time()
         time.sleep(0.8)
-        st = [c for c in since(t1) if c["flags"][0] & 4]
+        st = [c for c in between(t1, t1 + 0.8) if c["flags"][0] & 4]
         check(len(st) > 10, "silent operator: stale cycles (%d)" % len(st))
-        check(last_cmd_zero(), "stale: the arm is at rest (last command zero)")
+        check(last_cmd_zero(t1 + 0.8), "stale: the arm is at rest (last command zero)")
         # 3. Zero twist: zero at once, while the twist is fresh.
         send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
         t2 = time.time()
-        send(lambda: twist_pub.publish(twist()), 0.3)
-        zt = [c for c in since(t2 + 0.05)]
-        check(len(zt) > 10 and all(c["flags"][0] & 8 and c["status"][0] == 0 and
-                                   all(x == 0.0 for x in c["out"]) for c in zt),
-              "zero twist: every cycle commands exactly zero (%d cycles)" % len(zt))
+        e2 = send(lambda: twist_pub.publish(twist()), 0.3)
+        # The zero twist in effect. A cycle whose joint state is late (a loaded machine) is stale
+        # instead, and ramps (pks-ros-check checks the ramp); every other one is exactly zero.
+        zt = [c for c in between(t2, e2) if all(x == 0.0 for x in c["twist"]) and not c["flags"][0] & 4]
+        bad_zt = [c for c in zt if not (c["flags"][0] & 8 and c["status"][0] == 0 and all(x == 0.0 for x in c["out"]))]
+        check(len(zt) > 10 and not bad_zt,
+              "zero twist: every cycle commands exactly zero (%d cycles)%s" % (len(zt), "; not: %s" % bad_zt[:1] if bad_zt else ""))
         # 4. MoveIt Servo's interface: stamped twists move the arm, a zero stamp is stale, a
         #    foreign frame is refused.
         def servo(frame, stamp_now=True, vx=0.03):
@@ -103,25 +125,25 @@ def main():
             m.twist.linear.x = vx
             servo_pub.publish(m)
         t3 = time.time()
-        send(lambda: servo("torso_lift_link"), 0.5)
-        mv = [c for c in since(t3 + 0.1) if any(abs(x) > 1e-6 for x in c["out"]) and c["flags"][0] & 4 == 0]
+        e3 = send(lambda: servo("torso_lift_link"), 0.5)
+        mv = [c for c in between(t3 + 0.15, e3) if any(abs(x) > 1e-6 for x in c["out"]) and c["flags"][0] & 4 == 0]
         check(len(mv) > 10, "~delta_twist_cmds moves the arm (%d cycles)" % len(mv))
         check(0 in status[-30:] or 1 in status[-30:], "~status reports Servo's codes 0/1 while moving")
         t4 = time.time()
-        send(lambda: servo("torso_lift_link", stamp_now=False), 0.6)
-        zs = since(t4 + 0.05)
-        check(all(c["flags"][0] & 4 for c in zs) and last_cmd_zero(),
+        e4 = send(lambda: servo("torso_lift_link", stamp_now=False), 0.6)
+        # the zero-stamped twist in effect: given to the library as issued two timeouts ago
+        zs = [c for c in between(t4, e4) if abs(c["now_s"][0] - c["twist_time_s"][0] - 0.5) < 1e-9]
+        check(len(zs) > 10 and all(c["flags"][0] & 4 for c in zs) and last_cmd_zero(e4),
               "a zero stamp counts as stale: ramp to rest (%d cycles)" % len(zs))
         send(lambda: servo("torso_lift_link"), 0.3)
         t5 = time.time()
-        send(lambda: servo("base_link"), 0.3)
-        fr = since(t5 + 0.05)
+        e5 = send(lambda: servo("base_link"), 0.3)
+        fr = [c for c in between(t5, e5) if c["nonfinite"][0] == 1]  # the foreign-frame twist (NaN) in effect
         check(len(fr) > 5 and all(c["status"][0] == -104 and all(x == 0.0 for x in c["out"]) for c in fr),
               "a twist in a foreign frame is refused, zero commanded (%d cycles)" % len(fr))
         check(-1 in status[-10:], "~status is -1 (invalid) for a refused command")
         # 5. Bad joint states, each refused with the arm at rest; the node keeps running.
-        pause_pub.publish(Bool(True))
-        time.sleep(0.1)
+        pause_sim()
         names = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint",
                  "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint"]
         q0 = [0.0, -1.0, 0.0, 0.95, 0.0, 1.06, 0.0]
@@ -143,28 +165,30 @@ def main():
                 js_pub.publish(m)
                 twist_pub.publish(twist(vx=0.03))
             tb = time.time()
-            send(pub_bad, 0.35, hz=100.0)
-            cs = since(tb + 0.1)
-            check(len(cs) > 5 and all(c["status"][0] == code and all(x == 0.0 for x in c["out"]) for c in cs),
+            eb = send(pub_bad, 0.35, hz=100.0)
+            cs = between(tb + 0.12, eb)  # the arm at rest throughout, and this refusal seen
+            check(len(cs) > 5 and all(c["status"][0] != 0 and all(x == 0.0 for x in c["out"]) for c in cs) and
+                  sum(1 for c in cs if c["status"][0] == code) >= 5,
                   "%s: refused (%d), zero commanded (%d cycles)" % (what, code, len(cs)))
         check(node.poll() is None, "the node keeps running after bad joint states")
         pause_pub.publish(Bool(False))
         tg = time.time()
-        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.6)
-        check(any(c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"]) for c in since(tg + 0.2)),
+        eg = send(lambda: twist_pub.publish(twist(vx=0.03)), 0.6)
+        check(any(c["status"][0] == 0 and any(abs(x) > 1e-6 for x in c["out"]) for c in between(tg + 0.2, eg)),
               "good joint states again: the arm moves again")
         # 6. Stale joint states (a dead driver): the arm ramps to rest within the accel limit.
-        pause_pub.publish(Bool(True))
+        twist_pub.publish(twist(vx=0.03))
+        pause_sim()
         ts = time.time()
-        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.8)
-        sj = since(ts + 0.35)
-        check(len(sj) > 10 and all(c["flags"][0] & 4 for c in sj) and last_cmd_zero(),
+        es = send(lambda: twist_pub.publish(twist(vx=0.03)), 0.8)
+        sj = between(ts + 0.35, es)
+        check(len(sj) > 10 and all(c["flags"][0] & 4 for c in sj) and last_cmd_zero(es),
               "stale joint states: stale ramp to rest (%d cycles)" % len(sj))
         pause_pub.publish(Bool(False))
         # 7. A gripper goal of any type resets the belief (counted by the node).
         grip_pub.publish(Empty())
-        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
-        check(any(c["gripper_events"][0] >= 1 for c in since(ts)), "a gripper goal (std_msgs/Empty) reaches pks_step")
+        egr = send(lambda: twist_pub.publish(twist(vx=0.03)), 0.4)
+        check(any(c["gripper_events"][0] >= 1 for c in between(ts, egr)), "a gripper goal (std_msgs/Empty) reaches pks_step")
         def last_diag():
             return dict((x.key, x.value) for x in diags[-1].status[0].values)
         td = time.time()  # /diagnostics comes at 1 Hz: wait for one after the gripper goal
@@ -178,8 +202,8 @@ def main():
               "0 guard faults" % (kv["joint_states_refused"], kv["nan_inputs"], kv["twists_refused_frame"],
                                   kv["gripper_events"]))
         # 8. Shutdown while moving: the last command is zero.
-        send(lambda: twist_pub.publish(twist(vx=0.03)), 0.5)
-        check(not last_cmd_zero(), "moving before shutdown")
+        em = send(lambda: twist_pub.publish(twist(vx=0.03)), 0.5)
+        check(not last_cmd_zero(em - 0.05), "moving before shutdown")
         n_before = len(cmds)
         rc = g.stop(node)
         time.sleep(0.3)

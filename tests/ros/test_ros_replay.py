@@ -45,7 +45,10 @@ def main():
         node = g.start([g.bin("predikcs_node"), "__name:=KCS_Controller", "_preset:=predikcs_long",
                         "_op_model:=line", "_seed:=%d" % SEED, "_search_budget_ns:=0",
                         "_search_budget_units:=%d" % UNITS, "_idle_search:=false",
-                        "_publish_cycle_log:=true", "_publish_recording:=true"], "node")
+                        "_publish_cycle_log:=true", "_publish_recording:=true",
+                        # pks-replay's adapter always passes measured velocities: keep has_qdot
+                        # even when a loaded machine delays the simulator's joint states
+                        "_joint_state_timeout:=10.0"], "node")
         out = os.path.join(g.dir, "node.bag")
         rec = g.start(["rosbag", "record", "-O", out, "/KCS_Controller/cycle", "/joint_commands", "/predikct"],
                       "record")

@@ -191,6 +191,7 @@ class Node {
   std::vector<int> user_of_robot_;
 
   double period_s_ = 0.01;
+  double joint_state_timeout_s_ = 0.25;  // measured velocities only from a state this fresh
   pks_budget_t step_budget_{0, 0};
   bool idle_search_ = true;
   int64_t idle_margin_ns_ = 1000000;
@@ -277,6 +278,7 @@ void Node::configure() {
   period_s_ = get_double("publish_period", 0.01, 1e-3, 1.0);
   cfg_.period_s = period_s_;
   cfg_.stale_timeout_s = get_double("incoming_command_timeout", cfg_.stale_timeout_s, 1e-3, 3600.0);
+  joint_state_timeout_s_ = get_double("joint_state_timeout", cfg_.stale_timeout_s, 1e-3, 3600.0);
   cfg_.seed = static_cast<uint64_t>(get_int("seed", 1, 0, 2147483647));
   cfg_.accel_limit_rad_s2 = get_double("accel_limit", cfg_.accel_limit_rad_s2, 1e-3, 1e4);
   cfg_.limit_output_accel = get_bool("limit_output_accel", cfg_.limit_output_accel != 0) ? 1 : 0;
@@ -543,7 +545,7 @@ void Node::cycle(const ros::Time& now) {
   // Measured velocities only from a fresh state; a stale one lets the library take its own last
   // output as the arm's velocity.
   const double js_age = (now - js_time_).toSec();
-  in.has_qdot = js_has_qdot_ && js_age <= cfg_.stale_timeout_s ? 1 : 0;
+  in.has_qdot = js_has_qdot_ && js_age <= joint_state_timeout_s_ ? 1 : 0;
   if (in.has_qdot)
     for (int j = 0; j < PKS_MAX_DOF; ++j) in.qdot_rad_s[j] = js_qdot_[j];
   if (have_twist_) {
