@@ -37,11 +37,37 @@ def main():
         check(all(abs(x) <= l + 1e-12 for x, l in zip(v, lim)), "within the authors' velocity limits")
         r = g.run(["rostopic", "echo", "-n", "1", "/KCS_Controller/status"], timeout=20)
         check("data:" in r.stdout, "~status is published (%s)" % r.stdout.split("\n")[0])
+        r = g.run(["rostopic", "echo", "-n", "2", "/diagnostics/status[0]/values"], timeout=20)
+        belief = [l for l in r.stdout.splitlines() if "goal_belief" in l]
+        check(r.returncode == 0 and "goal_belief" in r.stdout, "/diagnostics reports the goal belief")
+        vals = r.stdout.split("goal_belief")[-1].split("value:")[1].split("\n")[0].strip().strip('"').split(",")
+        check(len(vals) == 2 and abs(sum(float(x) for x in vals) - 1.0) < 1e-9,
+              "two goals from the authors' joint vectors, belief %s" % vals)
         g.stop(pub)
         g.stop(launch)
         log = g.log("roslaunch")
         check("2 goals" in log and "gripper_link" in log and "preset predikcs_on_robot" in log,
               "the node started with the authors' goals, tip and preset")
+
+        # The algorithm switch at start, and the ros_control output (Float64MultiArray).
+        g.run(["rosparam", "delete", "/KCS_Controller"])
+        sim = g.start([g.bin("pks_ros_arm_sim"), "__name:=arm_sim"], "arm_sim2")
+        node = g.start([g.bin("predikcs_node"), "__name:=KCS_Controller", "_preset:=predikcs_long",
+                        "_algorithm:=gradient_projection", "_publish_float64_multi_array:=true"], "node2")
+        g.wait_topic("/joint_group_velocity_controller/command")
+        pub = g.start(["rostopic", "pub", "-r", "50", "/teleop_commands", "geometry_msgs/Twist",
+                       "{linear: {x: 0.0, y: 0.03, z: 0.0}}"], "rostopic-pub2")
+        time.sleep(1.0)
+        r = g.run(["rostopic", "echo", "-n", "1", "/joint_group_velocity_controller/command/data"], timeout=20)
+        v = [float(x) for x in r.stdout.split("---")[0].strip().strip("[]").split(",")]
+        check(len(v) == 7 and any(abs(x) > 1e-4 for x in v),
+              "std_msgs/Float64MultiArray for ros_control carries the command (%s)" % v)
+        r = g.run(["rostopic", "echo", "-n", "1", "/diagnostics/status[0]/values"], timeout=20)
+        check("key: \"algorithm\"\n  value: \"2\"" in r.stdout.replace("\r", ""),
+              "_algorithm:=gradient_projection switches the predikcs_long preset's algorithm")
+        g.stop(pub)
+        g.stop(node)
+        g.stop(sim)
 
         # Bad parameters: the node stops at start, naming the parameter.
         base = [g.bin("predikcs_node"), "__name:=KCS_Controller"]

@@ -699,6 +699,13 @@ void Node::publish_diagnostics(const ros::Time& now, uint32_t flags, pks_status_
   kv("max_call_ns", std::to_string(d.max_call_ns));
   kv("arms_alive", std::to_string(d.arms_alive));
   kv("last_error", pks_status_str(d.last_error));
+  double belief[PKS_MAX_GOALS];
+  int32_t ng = 0;
+  std::string b;
+  if (pks_get_belief(ctl_, belief, &ng) == PKS_OK)
+    for (int32_t g = 0; g < ng; ++g) b += (g ? "," : "") + shortnum(belief[g]);
+  kv("goal_belief", b);
+  kv("algorithm", std::to_string(cfg_.algorithm));
   kv("joint_states_refused", u(js_refused_));
   kv("twists_refused_frame", u(frame_refused_));
   kv("no_state_cycles", u(no_state_cycles_));
