@@ -15,6 +15,17 @@ import time
 _procs = []
 
 
+def _child_setup():
+    """In the child: its own process group, and SIGTERM when this test dies, even by SIGKILL
+    (a CTest timeout), so that no roscore outlives its test."""
+    os.setsid()
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except Exception:
+        pass
+
+
 def free_port():
     s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     s.bind(("127.0.0.1", 0))
@@ -87,7 +98,7 @@ class Graph:
     def start(self, argv, logname):
         log = open(os.path.join(self.dir, logname + ".log"), "w")
         p = subprocess.Popen(argv, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                             start_new_session=True, cwd=self.dir)
+                             preexec_fn=_child_setup, cwd=self.dir)
         _procs.append(p)
         return p
 
