@@ -26,7 +26,7 @@ PKGS[embedded]="gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi
 libstdc++-arm-none-eabi-dev qemu-system-arm"
 # predikcs_node and its tests (tools/ros, tests/ros, make ros-demo): Debian's ROS 1 (roscore comes
 # with python3-roslaunch; rosbag/rostopic/rosparam command-line tools and their Python modules).
-PKGS[ros]="ros-core libroscpp-dev libtopic-tools-dev libsensor-msgs-dev libgeometry-msgs-dev \
+PKGS[ros]="ros-core libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev \
 libstd-msgs-dev libdiagnostic-msgs-dev python3-rospy python3-rosbag python3-rostopic python3-roslaunch \
 python3-rosparam python3-sensor-msgs python3-geometry-msgs python3-std-msgs python3-diagnostic-msgs"
 

@@ -31,7 +31,8 @@ def main():
         from diagnostic_msgs.msg import DiagnosticArray
 
         sim = g.start([g.bin("pks_ros_arm_sim"), "__name:=arm_sim"], "arm_sim")
-        node = g.start([g.bin("predikcs_node"), "__name:=KCS_Controller", "_preset:=" + PRESET,
+        # PKS_ROS_NODE: another build of the node (e.g. build/asan/bin/predikcs_node) in the same test.
+        node = g.start([os.environ.get("PKS_ROS_NODE", g.bin("predikcs_node")), "__name:=KCS_Controller", "_preset:=" + PRESET,
                         "_publish_cycle_log:=true", "_idle_search:=false", "_accel_limit:=%g" % ACCEL,
                         "_search_budget_ns:=2000000", "_search_budget_units:=2000"], "node")
         bag = os.path.join(g.dir, "cycles.bag")

@@ -3,12 +3,11 @@
 # Debian's ROS 1 packages (`tools/deps.sh ros`, installed by make test and make ros-demo) through
 # their CMake configs; without them this folder is skipped and the rest of the build configures.
 find_package(roscpp CONFIG QUIET)
-find_package(topic_tools CONFIG QUIET)
 find_package(sensor_msgs CONFIG QUIET)
 find_package(geometry_msgs CONFIG QUIET)
 find_package(diagnostic_msgs CONFIG QUIET)
-if(NOT (roscpp_FOUND AND topic_tools_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND AND diagnostic_msgs_FOUND))
-  message(STATUS "ROS 1 (roscpp, topic_tools, sensor/geometry/diagnostic_msgs) not found: tools/ros and tests/ros skipped (tools/deps.sh ros)")
+if(NOT (roscpp_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND AND diagnostic_msgs_FOUND))
+  message(STATUS "ROS 1 (roscpp, sensor/geometry/diagnostic_msgs) not found: tools/ros and tests/ros skipped (tools/deps.sh ros)")
   set(PKS_HAVE_ROS OFF CACHE INTERNAL "ROS 1 found")
   return()
 endif()
@@ -16,9 +15,9 @@ set(PKS_HAVE_ROS ON CACHE INTERNAL "ROS 1 found")
 
 # ROS's headers are not held to our warnings: SYSTEM includes.
 add_library(pks_ros_deps INTERFACE)
-target_include_directories(pks_ros_deps SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS} ${topic_tools_INCLUDE_DIRS}
+target_include_directories(pks_ros_deps SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS}
   ${sensor_msgs_INCLUDE_DIRS} ${geometry_msgs_INCLUDE_DIRS} ${diagnostic_msgs_INCLUDE_DIRS})
-target_link_libraries(pks_ros_deps INTERFACE ${roscpp_LIBRARIES} ${topic_tools_LIBRARIES})
+target_link_libraries(pks_ros_deps INTERFACE ${roscpp_LIBRARIES})
 
 add_executable(predikcs_node predikcs_node.cpp)
 target_link_libraries(predikcs_node PRIVATE predikcs pks_ros_deps)

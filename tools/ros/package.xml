@@ -13,5 +13,4 @@
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
   <depend>diagnostic_msgs</depend>
-  <depend>topic_tools</depend>
 </package>

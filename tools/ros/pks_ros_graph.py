@@ -62,7 +62,7 @@ class Graph:
     """roscore and the nodes of one test. Use as a context manager."""
 
     def __init__(self, bindir, name):
-        self.bindir = bindir
+        self.bindir = os.path.abspath(bindir)
         self.dir = tempfile.mkdtemp(prefix="pks-ros-%s-" % name)
         self.port = free_port()
         self.env = dict(os.environ)

@@ -36,9 +36,50 @@
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/Int8.h>
 #include <std_msgs/String.h>
-#include <topic_tools/shape_shifter.h>
+#include <ros/message_traits.h>
+#include <ros/serialization.h>
 
 #include "predikcs.h"
+
+namespace pks_ros {
+// A message of any type whose content is not read: the gripper goal only counts. This is what
+// topic_tools::ShapeShifter does for a subscriber (md5sum and type "*"), without its copy of the
+// bytes: Debian's ShapeShifter::read passes NULL to memcpy for an empty message (UBSan, at
+// topic_tools/shape_shifter.h:230), which a std_msgs/Empty gripper goal triggers.
+struct AnyMessage {
+  using ConstPtr = boost::shared_ptr<const AnyMessage>;
+};
+}  // namespace pks_ros
+
+namespace ros {
+namespace message_traits {
+template <>
+struct MD5Sum<pks_ros::AnyMessage> {
+  static const char* value() { return "*"; }
+  static const char* value(const pks_ros::AnyMessage&) { return "*"; }
+};
+template <>
+struct DataType<pks_ros::AnyMessage> {
+  static const char* value() { return "*"; }
+  static const char* value(const pks_ros::AnyMessage&) { return "*"; }
+};
+template <>
+struct Definition<pks_ros::AnyMessage> {
+  static const char* value() { return ""; }
+  static const char* value(const pks_ros::AnyMessage&) { return ""; }
+};
+}  // namespace message_traits
+namespace serialization {
+template <>
+struct Serializer<pks_ros::AnyMessage> {
+  template <typename Stream>
+  inline static void read(Stream&, pks_ros::AnyMessage&) {}
+  template <typename Stream>
+  inline static void write(Stream&, const pks_ros::AnyMessage&) {}
+  inline static uint32_t serializedLength(const pks_ros::AnyMessage&) { return 0; }
+};
+}  // namespace serialization
+}  // namespace ros
 
 namespace {
 
@@ -167,7 +208,7 @@ class Node {
   void on_joint_state(const sensor_msgs::JointState::ConstPtr& m);
   void on_twist(const geometry_msgs::Twist::ConstPtr& m);
   void on_twist_stamped(const geometry_msgs::TwistStamped::ConstPtr& m);
-  void on_gripper(const topic_tools::ShapeShifter::ConstPtr&) { ++gripper_events_; ++gripper_total_; }
+  void on_gripper(const pks_ros::AnyMessage::ConstPtr&) { ++gripper_events_; ++gripper_total_; }
 
   // --- the loop ----------------------------------------------------------------------------
   void cycle(const ros::Time& now);
