@@ -7,9 +7,16 @@ if(NOT PKS_HAVE_ROS)
 endif()
 set(_d ${CMAKE_CURRENT_SOURCE_DIR})
 set(_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+# Two presets (the tree search and the authors' PrediKCS) also run in the ASan+UBSan tree, with
+# the sanitized node, simulator and checker (leaks checked at the node's exit); the rest and the
+# other ROS tests only in the release tree (no-asan), to keep make test's time.
 foreach(_preset min_norm damped gradient_projection predikct predikcs_short predikcs_long predikcs_on_robot)
   add_test(NAME ros_node_${_preset} COMMAND ${PKS_PYTHON} ${_d}/test_ros_node.py ${_bin} ${_preset})
-  set_tests_properties(ros_node_${_preset} PROPERTIES LABELS "ros;no-asan" TIMEOUT 120)
+  if(_preset STREQUAL "predikct" OR _preset STREQUAL "predikcs_on_robot")
+    set_tests_properties(ros_node_${_preset} PROPERTIES LABELS "ros" TIMEOUT 180)
+  else()
+    set_tests_properties(ros_node_${_preset} PROPERTIES LABELS "ros;no-asan" TIMEOUT 120)
+  endif()
 endforeach()
 foreach(_rec sample_bags_baseline sample_bags_predikct)
   add_test(NAME ros_replay_${_rec}
