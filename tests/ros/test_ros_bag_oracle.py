@@ -65,7 +65,8 @@ def compare(path, label):
 def main():
     recs = sorted(glob.glob(os.path.join(RECDIR, "*.bag")))
     check(len(recs) == 4, "four recordings in %s" % RECDIR)
-    tmp = tempfile.mkdtemp(prefix="pks-ros-oracle-")
+    tmpdir = tempfile.TemporaryDirectory(prefix="pks-ros-oracle-")
+    tmp = tmpdir.name
     for r in recs:
         compare(r, os.path.basename(r))
     # A bz2 bag written by rosbag itself (small chunks: several compressed chunks).

@@ -5,6 +5,7 @@ Debian's rospy imports only under /usr/bin/python3; the tests run there."""
 import atexit
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -91,8 +92,12 @@ class Graph:
                 time.sleep(0.1)
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, exc_type, exc, tb):
         _cleanup()
+        if exc_type is None:
+            shutil.rmtree(self.dir, ignore_errors=True)  # kept on failure, for its logs
+        else:
+            print("logs of the ROS graph: %s" % self.dir)
         return False
 
     def start(self, argv, logname):
