@@ -12,6 +12,8 @@
 #   make can-demo  the closed teleoperation loop on CAN, then its frames decoded
 #   make embedded  the core and C ABI built for a Cortex-M7, run under qemu, compared bit for bit
 #                with the host, measured into docs/embedded.md; its check is part of make test
+#   make ros-demo  roscore, predikcs_node, the arm simulator and a scripted twist sequence; prints
+#                what the arm did, leaves the bag in build/ros-demo/ (docs/ros.md)
 #   make tune    tunes PrediKCS's reward weights offline (Ceres) and compares them with the
 #                paper's on held-out scenarios: build/tune/report.json (docs/tuning.md)
 JOBS ?= $(shell nproc)
@@ -25,7 +27,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
 	bench clean regen \
-	can-test can-demo embedded tune
+	can-test can-demo embedded tune ros-demo ros-jitter
 
 all: build
 
@@ -45,8 +47,9 @@ $(ASAN_BUILD)/CMakeCache.txt:
 
 # The test builds treat warnings as errors (PKS_WERROR); `make`, `make demo` and `make install`
 # do not, so that a user's build is never stopped by a warning of another compiler or CPU.
+# The packages come first, so that configuring finds ROS, clang and the cross tools.
 test-release: deps
-	@tools/deps.sh test can embedded
+	@tools/deps.sh test can embedded ros
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPKS_WERROR=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -86,6 +89,20 @@ can-test: build
 can-demo: build
 	@tools/deps.sh can
 	tests/can/run-can-kernel-tests.sh --build $(BUILD) --demo
+
+# ROS 1 (docs/ros.md): the demo, and the loop-timing measurement behind docs/ros.md's jitter table.
+ros-demo: build
+	@tools/deps.sh ros
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target pks_ros
+	/usr/bin/python3 $(BUILD)/bin/pks-ros-demo --bin $(BUILD)/bin --out $(BUILD)/ros-demo
+
+ROS_JITTER_SECONDS ?= 60
+ros-jitter: build
+	@tools/deps.sh ros
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target pks_ros
+	/usr/bin/python3 $(BUILD)/bin/pks-ros-jitter --bin $(BUILD)/bin --out $(BUILD)/ros-jitter --seconds $(ROS_JITTER_SECONDS)
 
 # The firmware build is build/embedded (cross toolchain from tools/deps.sh embedded); the host
 # twins and the instruction-counting qemu plugin come from the normal build.
