@@ -430,7 +430,7 @@ typedef struct pks_budget_t {
  * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards;
  * PrediKCT: one tree of at most (Q U)^depth nodes) plus O(A) window alignment plus at most
  * budget->max_units units, each bounded. The deadline is checked before every unit, keeping
- * free the time of the largest unit seen recently (diagnostics.unit_reserve_ns), so a call that
+ * free the time of a large unit seen recently (diagnostics.unit_reserve_ns), so a call that
  * still returns after its deadline (a unit larger than any seen, a slow fast path, a clock
  * jump) overruns it by at most about one unit; such calls are counted (deadline_overruns) and
  * flagged (PKS_FLAG_DEADLINE_OVERRUN). ISR: yes. */
@@ -495,8 +495,10 @@ typedef struct pks_diagnostics_t {
                                  above a velocity limit after the core's guards): 0 unless
                                  there is a bug; the tests assert it */
   int64_t max_call_ns;        /* longest timed pks_step or pks_search (budget_ns > 0), ns */
-  int64_t unit_reserve_ns;    /* time the search keeps free before a deadline: the largest
-                                 search unit seen, decaying by 1/64 per timed call, ns */
+  int64_t unit_reserve_ns;    /* time the search keeps free before a deadline, ns: a high
+                                 order statistic of recent units, robust to preemptions (each
+                                 timed call's third largest unit; the second largest of the
+                                 last 8 calls' values) */
   pks_status_t last_error;    /* the most recent error status, PKS_OK if none */
   int32_t arms_alive;         /* PrediKCS arms in the window now */
   uint64_t rollouts;          /* PrediKCS: completed rollouts */

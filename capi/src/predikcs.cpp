@@ -75,6 +75,9 @@ constexpr std::uint64_t magic_for(std::int32_t profile) {
   return kMagic ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(profile)) << 56);
 }
 
+// Timed calls the deadline's reserve remembers (see Clock).
+constexpr std::uint32_t kReserveCalls = 8;
+
 // Profile-independent state of the C layer.
 struct Common {
   Header h;
@@ -84,6 +87,11 @@ struct Common {
   double last_out[N];      // what the caller was last told to command
   double last_now_s;
   bool stepped;      // a successful step since init or reset (time known, search allowed)
+  // The deadline's reserve (diag.unit_reserve_ns is its current value): each timed call's
+  // contribution (stop_timer), the last kReserveCalls of them in a ring.
+  std::int64_t reserve_recent[kReserveCalls];
+  std::uint32_t reserve_next;    // the ring's next slot
+  std::uint32_t reserve_filled;  // slots written, at most kReserveCalls
 };
 
 template <class P>
@@ -425,6 +433,9 @@ void build(void* mem, const pks_config_t& cfg, const pks::RobotModel* robot) {
   for (int j = 0; j < N; ++j) c.last_out[j] = 0.0;  // bound: N joints
   c.last_now_s = 0.0;
   c.stepped = false;
+  for (std::uint32_t i = 0; i < kReserveCalls; ++i) c.reserve_recent[i] = 0;  // bound: kReserveCalls
+  c.reserve_next = 0;
+  c.reserve_filled = 0;
   // Validated above, so neither can fail; narrowing happens before the first step.
   (void)x->ctl.init(to_params(cfg), robot);
   for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -492,14 +503,25 @@ pks_status_t check_query_q(const double* q) {
 // Deadline bookkeeping of a timed call. The core asks the clock before every search unit; the
 // clock it is given is this trampoline, which measures the gaps between those questions (each
 // gap is one unit), and answers "now + reserve", so that the core stops when one more unit of
-// the largest size seen recently would cross the deadline. Without it every time-limited call
-// would end up to one unit past its deadline. The reserve decays by 1/64 per call, so that one
-// jump of the clock does not stop time-limited search for good.
+// the size seen recently would cross the deadline. Without it every time-limited call would end
+// up to one unit past its deadline.
+// The reserve is a high order statistic of recent units, not their maximum: one preemption, an
+// interrupt or a jump of the clock makes one gap as long as the time the caller lost, and a
+// maximum kept that (decaying) for dozens of calls, starving the search (issue 13: 1 ms calls
+// got ~2,100 units idle, ~93 while compile jobs shared the cores). Each call keeps its
+// kTopGaps largest gaps and contributes the smallest of them (the kTopGaps - 1 larger ones may
+// be outliers); the reserve is the second largest contribution of the last kReserveCalls timed
+// calls (one call whose gaps were all outliers is ignored as well), or the largest while only
+// one call is known. A call without a gap (starved, or a budget of one unit) contributes 0, so
+// even a reserve learnt from two bad calls is gone after kReserveCalls - 1 calls. Bounded
+// (3 + 8 values), no allocation, a function of the clock's values only.
+constexpr int kTopGaps = 3;
 struct Clock {
   const pks_port_t* port;
-  std::int64_t reserve;  // ns added to every answer
-  std::int64_t last;     // the previous answer's raw time
-  std::int64_t max_gap;  // the largest gap between two questions of this call
+  std::int64_t reserve;         // ns added to every answer
+  std::int64_t last;            // the previous answer's raw time
+  std::int64_t top[kTopGaps];   // the largest gaps between two questions of this call, largest first
+  std::int64_t gaps;            // gaps measured in this call
   bool has_last;
 };
 
@@ -507,8 +529,15 @@ std::int64_t clock_trampoline(void* ctx) {
   Clock* k = static_cast<Clock*>(ctx);
   const std::int64_t now = k->port->now_ns(k->port->ctx);
   if (k->has_last) {
-    const std::int64_t gap = sat_sub(now, k->last);
-    if (gap > k->max_gap) k->max_gap = gap;
+    std::int64_t gap = sat_sub(now, k->last);
+    ++k->gaps;
+    for (int i = 0; i < kTopGaps; ++i) {  // bound: kTopGaps (an insertion into a sorted list)
+      if (gap > k->top[i]) {
+        const std::int64_t t = k->top[i];
+        k->top[i] = gap;
+        gap = t;
+      }
+    }
   }
   k->last = now;
   k->has_last = true;
@@ -518,7 +547,7 @@ std::int64_t clock_trampoline(void* ctx) {
 struct Timer {
   bool timed = false;
   std::int64_t t0 = 0, deadline = 0;
-  Clock clock = {nullptr, 0, 0, 0, false};
+  Clock clock = {nullptr, 0, 0, {0, 0, 0}, 0, false};
 };
 
 // Fills the core's budget; *t must outlive the call (the core calls back into t->clock).
@@ -536,15 +565,32 @@ void start_timer(Common& c, const pks_budget_t& b, Timer* t, pks::Budget* cb) {
   }
 }
 
+// The reserve after a timed call whose trampoline measured *k (see Clock).
+void update_reserve(Common& c, const Clock& k) {
+  const std::int64_t n = k.gaps < kTopGaps ? k.gaps : kTopGaps;
+  c.reserve_recent[c.reserve_next] = n > 0 ? k.top[n - 1] : 0;
+  c.reserve_next = (c.reserve_next + 1) % kReserveCalls;
+  if (c.reserve_filled < kReserveCalls) ++c.reserve_filled;
+  std::int64_t first = 0, second = 0;
+  for (std::uint32_t i = 0; i < c.reserve_filled; ++i) {  // bound: kReserveCalls
+    const std::int64_t v = c.reserve_recent[i];
+    if (v > first) {
+      second = first;
+      first = v;
+    } else if (v > second) {
+      second = v;
+    }
+  }
+  c.diag.unit_reserve_ns = c.reserve_filled < 2 ? first : second;
+}
+
 // Returns true when the call returned after its deadline.
 bool stop_timer(Common& c, const Timer& t) {
   if (!t.timed) return false;
   const std::int64_t t1 = c.cfg.port.now_ns(c.cfg.port.ctx);
   const std::int64_t d = sat_sub(t1, t.t0);
   if (d > c.diag.max_call_ns) c.diag.max_call_ns = d;
-  std::int64_t r = c.diag.unit_reserve_ns;
-  r -= r / 64;
-  c.diag.unit_reserve_ns = t.clock.max_gap > r ? t.clock.max_gap : r;
+  update_reserve(c, t.clock);
   if (t1 > t.deadline) {
     ++c.diag.deadline_overruns;
     return true;

@@ -703,6 +703,104 @@ static void test_deadline(void** s) {
   }
 }
 
+/* A clock for the deadline's reserve (fault injection): ticks `tick` ns per read and jumps
+ * `jump_ns` forward at each read listed in jump_at (a preemption of the caller). */
+typedef struct jumping_clock_t {
+  int64_t t, tick, reads, jump_ns;
+  int64_t jump_at[4];
+  int n_jumps;
+} jumping_clock_t;
+
+static int64_t jumping_ns(void* ctx) {
+  jumping_clock_t* k = (jumping_clock_t*)ctx;
+  int i;
+  k->t += k->tick;
+  for (i = 0; i < k->n_jumps; ++i)
+    if (k->reads == k->jump_at[i]) k->t += k->jump_ns;
+  ++k->reads;
+  return k->t;
+}
+
+/* One timed step of 200 us (~200 units of a clock that ticks 1 us); returns its search units.
+ * n jumps of jump_ns, 10 reads apart from the call's 20th read on (none when n is 0). */
+static int64_t timed_step(pks_controller_t* c, jumping_clock_t* k, double* now, int n,
+                          int64_t jump_ns, uint32_t* flags) {
+  pks_budget_t b = {1000000, 200000};
+  pks_input_t in;
+  pks_output_t out;
+  int i;
+  k->n_jumps = n;
+  k->jump_ns = jump_ns;
+  for (i = 0; i < n; ++i) k->jump_at[i] = k->reads + 20 + 10 * i;
+  *now += 0.1;
+  in = pks_input_at(kPksHomeQ, 0.05, *now);
+  assert_int_equal(pks_step(c, &in, &b, &out), PKS_OK);
+  k->n_jumps = 0;
+  if (flags != NULL) *flags = out.flags;
+  return out.search_units;
+}
+
+/* The reserve is robust to preemptions: a clock that jumps 50 ms once in a 200 us call leaves
+ * the reserve and the next call's units as they were (the largest unit, decaying by 1/64 per
+ * call, made the reserve 50 ms and the next ~250 calls searched nothing). */
+static void test_deadline_preemption(void** s) {
+  pks_config_t cfg;
+  pks_controller_t* c;
+  jumping_clock_t k;
+  double now = 0.0;
+  int64_t steady, u;
+  uint32_t flags;
+  int i;
+  (void)s;
+  memset(&k, 0, sizeof(k));
+  k.tick = 1000;
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper"), PKS_OK);
+  cfg.port.now_ns = jumping_ns;
+  cfg.port.ctx = &k;
+  assert_int_equal(pks_init(g_a.mem, g_a.size, &cfg, &c), PKS_OK);
+  for (i = 0; i < 10; ++i) (void)timed_step(c, &k, &now, 0, 0, NULL);
+  steady = timed_step(c, &k, &now, 0, 0, NULL);
+  assert_true(steady > 150 && steady < 200); /* the deadline ends the search, not max_units */
+  assert_int_equal(diag(c).unit_reserve_ns, 1000);
+  /* Every later call of the steady clock gets the same units: the figure is deterministic. */
+  assert_int_equal(timed_step(c, &k, &now, 0, 0, NULL), steady);
+
+  /* One jump of 50 ms: that call overruns (flagged); the next gets its units at once. */
+  u = timed_step(c, &k, &now, 1, 50000000, &flags);
+  assert_true(flags & PKS_FLAG_DEADLINE_OVERRUN);
+  assert_true(u < steady);
+  assert_int_equal(diag(c).unit_reserve_ns, 1000);
+  assert_int_equal(timed_step(c, &k, &now, 0, 0, NULL), steady);
+  /* Two preemptions of 30 us inside one call: the same. */
+  (void)timed_step(c, &k, &now, 2, 30000, NULL);
+  assert_int_equal(diag(c).unit_reserve_ns, 1000);
+  assert_int_equal(timed_step(c, &k, &now, 0, 0, NULL), steady);
+  /* Three in one call (every gap the call keeps is an outlier): that call's value is one of
+   * the ring's 8 and is ignored. */
+  (void)timed_step(c, &k, &now, 3, 30000, NULL);
+  assert_int_equal(diag(c).unit_reserve_ns, 1000);
+  assert_int_equal(timed_step(c, &k, &now, 0, 0, NULL), steady);
+
+  /* Two more such calls do inflate it (three values of 8), and cost units; it is gone once
+   * the ring has forgotten them, within 8 calls. */
+  (void)timed_step(c, &k, &now, 3, 30000, NULL);
+  (void)timed_step(c, &k, &now, 3, 30000, NULL);
+  assert_true(diag(c).unit_reserve_ns >= 30000);
+  assert_true(timed_step(c, &k, &now, 0, 0, NULL) < steady);
+  for (i = 0; i < 8 && diag(c).unit_reserve_ns != 1000; ++i) (void)timed_step(c, &k, &now, 0, 0, NULL);
+  assert_true(i < 8);
+  assert_int_equal(timed_step(c, &k, &now, 0, 0, NULL), steady);
+
+  /* A lasting change of the unit size is adopted after two calls (not an outlier). */
+  k.tick = 2000;
+  (void)timed_step(c, &k, &now, 0, 0, NULL);
+  (void)timed_step(c, &k, &now, 0, 0, NULL);
+  assert_int_equal(diag(c).unit_reserve_ns, 2000);
+  u = timed_step(c, &k, &now, 0, 0, &flags);
+  assert_true(u > steady / 2 - 5 && u < steady / 2 + 5);
+  assert_false(flags & PKS_FLAG_DEADLINE_OVERRUN);
+}
+
 static void test_zero_and_stale_twist(void** s) {
   pks_config_t cfg;
   pks_controller_t* c = make(PKS_PRESET_PREDIKCS_LONG, &cfg);
@@ -1173,6 +1271,7 @@ int main(void) {
       cmocka_unit_test(test_search_order_and_budget),
       cmocka_unit_test(test_reentrant),
       cmocka_unit_test(test_deadline),
+      cmocka_unit_test(test_deadline_preemption),
       cmocka_unit_test(test_zero_and_stale_twist),
       cmocka_unit_test(test_limits),
       cmocka_unit_test(test_near_singular),
