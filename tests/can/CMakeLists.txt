@@ -19,6 +19,11 @@ add_test(NAME can_decoder_selftest
                  --dbc ${CMAKE_SOURCE_DIR}/port/predikcs.dbc)
 set_tests_properties(can_dbc_current can_decoder_selftest PROPERTIES LABELS can)
 
+# qemu-boot.sh's accelerator probe and silent-guest stop, with fake qemus (a KVM that runs
+# nothing, a guest that prints nothing): a few seconds, needs neither KVM nor a kernel.
+add_test(NAME can_qemu_boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test-qemu-boot.sh)
+set_tests_properties(can_qemu_boot PROPERTIES LABELS "can;no-asan" TIMEOUT 120)
+
 # Runs only where a vcan exists (inside run-can-kernel-tests.sh), so it is built like a test
 # but not registered on its own.
 if(TARGET pks_port_socketcan)

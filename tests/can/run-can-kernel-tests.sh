@@ -14,8 +14,13 @@
 #   - no network device (-nic none).
 # The host then decodes every candump capture with tests/can/pks_can_decode.py (python-can).
 #
+#   - the accelerator: KVM only where a probe guest prints its first console line within a few
+#     seconds, else TCG (qemu-boot.sh, which says which it used and stops a silent guest early);
+#     --accel forces one, --qemu (or PKS_QEMU) names another qemu program (tests use fakes).
+#
 # Usage: run-can-kernel-tests.sh --build DIR [--source DIR] [--shared DIR] [--cache DIR]
-#            [--out DIR] [--mode auto|host|qemu] [--scenarios "a b"] [--demo]
+#            [--out DIR] [--mode auto|host|qemu] [--qemu PROGRAM] [--accel auto|kvm|tcg]
+#            [--scenarios "a b"] [--demo]
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -25,6 +30,8 @@ build=""
 cache=""
 out=""
 mode=auto
+qemu=${PKS_QEMU:-qemu-system-x86_64}
+accel=${PKS_QEMU_ACCEL:-auto}
 scenarios=""
 demo=0
 while [[ $# -gt 0 ]]; do
@@ -35,9 +42,11 @@ while [[ $# -gt 0 ]]; do
     --cache) cache=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --mode) mode=$2; shift 2 ;;
+    --qemu) qemu=$2; shift 2 ;;
+    --accel) accel=$2; shift 2 ;;
     --scenarios) scenarios=$2; shift 2 ;;
     --demo) demo=1; shift ;;
-    *) echo "usage: $0 --build DIR [--source DIR] [--shared DIR] [--cache DIR] [--out DIR] [--mode auto|host|qemu] [--scenarios LIST] [--demo]" >&2; exit 2 ;;
+    *) echo "usage: $0 --build DIR [--source DIR] [--shared DIR] [--cache DIR] [--out DIR] [--mode auto|host|qemu] [--qemu PROGRAM] [--accel auto|kvm|tcg] [--scenarios LIST] [--demo]" >&2; exit 2 ;;
   esac
 done
 [[ -n "$build" ]] || { echo "run-can-kernel-tests: --build is required" >&2; exit 2; }
@@ -127,7 +136,7 @@ if [[ $mode == host ]]; then
   set -e
 else
   # ---- qemu ------------------------------------------------------------------------------
-  command -v qemu-system-x86_64 >/dev/null || { echo "run-can-kernel-tests: qemu-system-x86_64 missing (tools/deps.sh can)" >&2; exit 2; }
+  command -v "$qemu" >/dev/null || { echo "run-can-kernel-tests: $qemu missing (tools/deps.sh can)" >&2; exit 2; }
   fetch() {  # fetch PACKAGE: the .deb in the cache (downloads once)
     local pkg=$1 deb
     deb=$(ls "$cache"/"${pkg}"_*.deb 2>/dev/null | head -n 1 || true)
@@ -222,18 +231,20 @@ EOF
   rm -rf "$root"
   log "initramfs $(du -h "$out/initramfs.cpio" | cut -f1)"
 
-  accel=(-accel tcg)
-  [[ -w /dev/kvm ]] && accel=(-accel kvm -cpu host)
+  # qemu-boot.sh picks the accelerator (KVM only where a probe guest prints within a few
+  # seconds: KVM inside some virtual machines runs nothing) and stops a guest that prints
+  # nothing long before the timeout.
   set +e
-  timeout 170 qemu-system-x86_64 "${accel[@]}" -m 768 -smp 2 -display none -monitor none -nic none -no-reboot \
-    -kernel "$vmlinuz" -initrd "$out/initramfs.cpio" \
-    -append "console=ttyS0 quiet loglevel=3 panic=-1 oops=panic" \
-    -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
-    -serial stdio -serial "file:$out/serial1.txt" < /dev/null 2>&1 | tr -d '\r' | tee "$out/console.log"
-  qrc=${PIPESTATUS[0]}
+  "$here/qemu-boot.sh" --qemu "$qemu" --accel "$accel" --kernel "$vmlinuz" --initrd "$out/initramfs.cpio" \
+    --append "console=ttyS0 quiet loglevel=3 panic=-1 oops=panic" --console "$out/console.log" \
+    --timeout 170 -- -m 768 -smp 2 -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
+    -serial "file:$out/serial1.txt"
+  qrc=$?
   set -e
   if [[ $qrc -eq 124 ]]; then
     log "qemu timed out"; guest_rc=99
+  elif [[ $qrc -eq 120 ]]; then
+    log "the guest printed nothing: stopped (see the accelerator line above; --accel tcg forces TCG)"; guest_rc=97
   elif (( qrc % 2 == 1 )); then
     guest_rc=$(( (qrc - 1) / 2 ))
   else
