@@ -25,6 +25,7 @@ import statistics
 import struct
 import subprocess
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -125,19 +126,61 @@ def run_firmware(args):
     if args.plugin:
         cmd += ["-plugin", ",".join([args.plugin, "out=" + icount, "profile=" + profile] + marks)]
     cmd += ["-kernel", elf]
-    with open(os.path.join(args.build, "target.txt"), "w") as out:
-        r = run(cmd, stdout=out, timeout=600)
-    text = open(os.path.join(args.build, "target.txt")).read()
-    if r.returncode != 0:
-        fail(f"the firmware exited with {r.returncode} (3: a fault); its output:\n" + text[-3000:])
+    path = os.path.join(args.build, "target.txt")
+    rc = run_watched(cmd, path, args.first_output_timeout, args.qemu_timeout)
+    text = open(path).read()
+    if rc != 0:
+        fail(f"the firmware exited with {rc} (3: a fault); its output:\n" + text[-3000:])
     return text
+
+
+def run_watched(cmd, path, first_s, total_s):
+    """Runs cmd with its stdout in path; stops it (and fails with a message saying so) when it
+    has printed nothing after first_s seconds, or is still running after total_s. qemu's TCG
+    runs anywhere, but its speed does not: a firmware that hangs before its first line (a fault
+    loop, a semihosting call qemu does not answer) is stopped early, not after the whole
+    timeout."""
+    print("embedded: $ " + " ".join(cmd), flush=True)
+    t0 = time.monotonic()
+    with open(path, "w") as out:
+        p = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        try:
+            while True:
+                try:
+                    return p.wait(timeout=0.2)
+                except subprocess.TimeoutExpired:
+                    pass
+                dt = time.monotonic() - t0
+                if dt >= first_s and os.path.getsize(path) == 0:
+                    stop(p)
+                    fail(f"the firmware printed nothing in {first_s:.0f} s under qemu "
+                         f"(--first-output-timeout): stopped; {path} is empty")
+                if dt >= total_s:
+                    stop(p)
+                    fail(f"the firmware still ran after {total_s:.0f} s (--qemu-timeout): stopped; "
+                         f"the last of its output:\n" + open(path).read()[-3000:])
+        finally:
+            if p.poll() is None:
+                stop(p)
+
+
+def stop(p):
+    p.terminate()
+    try:
+        p.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.wait()
 
 
 def run_host(args, name):
     exe = os.path.join(args.host_bin, name)
     if not os.path.exists(exe):
         fail(f"{exe} missing: build the host build first (cmake --build BUILD --target {name})")
-    r = run([exe], capture_output=True, text=True, timeout=600)
+    try:
+        r = run([exe], capture_output=True, text=True, timeout=600)
+    except subprocess.TimeoutExpired:
+        fail(f"{name} still ran after 600 s: stopped")
     if r.returncode != 0:
         fail(f"{name} exited with {r.returncode}:\n" + r.stdout[-3000:] + r.stderr)
     with open(os.path.join(args.build, name + ".txt"), "w") as f:
@@ -480,6 +523,10 @@ def main():
     ap.add_argument("--build", required=True, help="firmware build folder (e.g. build/embedded)")
     ap.add_argument("--host-bin", required=True, help="the host build's bin/ (the twins)")
     ap.add_argument("--plugin", help="pks-qemu-icount.so (instruction counts)")
+    ap.add_argument("--first-output-timeout", type=float, default=60.0,
+                    help="stop qemu when the firmware printed nothing after this many s (60)")
+    ap.add_argument("--qemu-timeout", type=float, default=600.0,
+                    help="stop qemu after this many s (600)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--check-goals", action="store_true")
     ap.add_argument("--max-fast-insns", type=int, default=GOALS["fast"],

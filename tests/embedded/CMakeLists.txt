@@ -51,3 +51,8 @@ add_test(NAME embedded_firmware
                  --host-bin ${CMAKE_BINARY_DIR}/bin --plugin $<TARGET_FILE:pks_qemu_icount>
                  --jobs 2 --check-goals)
 set_tests_properties(embedded_firmware PROPERTIES TIMEOUT 900 LABELS "embedded;no-asan")
+
+# run.py's qemu watchdog with fakes (a silent program, one that hangs after its first line):
+# stopped early with a message. A few seconds, no firmware needed.
+add_test(NAME embedded_run_watchdog COMMAND ${PKS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_run_watchdog.py)
+set_tests_properties(embedded_run_watchdog PROPERTIES TIMEOUT 60 LABELS "embedded;no-asan")
