@@ -7,3 +7,8 @@ configure_file(pks-bench-core-run ${CMAKE_CURRENT_BINARY_DIR}/pks-bench-core-run
 file(COPY ${CMAKE_CURRENT_BINARY_DIR}/pks-bench-core-run DESTINATION ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
      FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                       WORLD_READ WORLD_EXECUTE)
+# pks-bench-deadline: a timed pks_step's units per call and overshoot, idle and under load (C ABI).
+add_executable(pks-bench-deadline bench_deadline.c)
+set_target_properties(pks-bench-deadline PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(pks-bench-deadline PRIVATE ${PKS_WARNINGS})
+target_link_libraries(pks-bench-deadline PRIVATE predikcs m)
