@@ -40,7 +40,8 @@ if(TARGET pks_port_socketcan)
     add_test(NAME can_kernel
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-can-kernel-tests.sh --build ${CMAKE_BINARY_DIR}
                      --source ${CMAKE_SOURCE_DIR} --shared ${PKS_SHARED_DIR})
-    # TIMEOUT: qemu gets 170 s; a -march=native build first makes portable guest programs.
-    set_tests_properties(can_kernel PROPERTIES LABELS "can;kernel;no-asan" TIMEOUT 600 RUN_SERIAL TRUE)
+    # TIMEOUT: qemu gets 420 s (a loaded machine; a silent guest is stopped far earlier); a
+    # -march=native build first makes portable guest programs.
+    set_tests_properties(can_kernel PROPERTIES LABELS "can;kernel;no-asan" TIMEOUT 900 RUN_SERIAL TRUE)
   endif()
 endif()

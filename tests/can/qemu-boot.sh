@@ -80,7 +80,7 @@ boot() {
   timeout -k 2 "$secs" "$qemu" "$@" < /dev/null > "$file" 2>&1 &
   pid=$!
   if [[ $name != probe ]]; then
-    tail -s 0.1 -n +1 -f --pid="$pid" "$file" 2>/dev/null | tr -d '\r' &
+    tail -s 0.1 -n +1 -f --pid="$pid" "$file" 2>/dev/null | sed -u 's/\r//g' &
     tail_pid=$!
   fi
   boot_first_ms=-1
@@ -159,5 +159,6 @@ if [[ $boot_rc -eq 120 ]]; then
     fi
   fi
 fi
+[[ $boot_first_ms -ge 0 ]] && log "the guest's first console line came after ${boot_first_ms} ms (qemu status $boot_rc)"
 [[ $boot_rc -eq 124 ]] && log "the guest ran out of its ${timeout_s} s (it printed its first line after ${boot_first_ms} ms)"
 exit "$boot_rc"

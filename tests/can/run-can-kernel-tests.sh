@@ -20,7 +20,7 @@
 #
 # Usage: run-can-kernel-tests.sh --build DIR [--source DIR] [--shared DIR] [--cache DIR]
 #            [--out DIR] [--mode auto|host|qemu] [--qemu PROGRAM] [--accel auto|kvm|tcg]
-#            [--scenarios "a b"] [--demo]
+#            [--qemu-timeout S (420)] [--scenarios "a b"] [--demo]
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -32,6 +32,10 @@ out=""
 mode=auto
 qemu=${PKS_QEMU:-qemu-system-x86_64}
 accel=${PKS_QEMU_ACCEL:-auto}
+# The guest's whole run: ~70 s under TCG on an idle 2-core machine, 240 s seen with four
+# engineers compiling on it (load average 12); a guest that prints nothing is stopped long
+# before (qemu-boot.sh).
+qemu_timeout=${PKS_CAN_QEMU_TIMEOUT:-420}
 scenarios=""
 demo=0
 while [[ $# -gt 0 ]]; do
@@ -44,9 +48,10 @@ while [[ $# -gt 0 ]]; do
     --mode) mode=$2; shift 2 ;;
     --qemu) qemu=$2; shift 2 ;;
     --accel) accel=$2; shift 2 ;;
+    --qemu-timeout) qemu_timeout=$2; shift 2 ;;
     --scenarios) scenarios=$2; shift 2 ;;
     --demo) demo=1; shift ;;
-    *) echo "usage: $0 --build DIR [--source DIR] [--shared DIR] [--cache DIR] [--out DIR] [--mode auto|host|qemu] [--qemu PROGRAM] [--accel auto|kvm|tcg] [--scenarios LIST] [--demo]" >&2; exit 2 ;;
+    *) echo "usage: $0 --build DIR [--source DIR] [--shared DIR] [--cache DIR] [--out DIR] [--mode auto|host|qemu] [--qemu PROGRAM] [--accel auto|kvm|tcg] [--qemu-timeout S] [--scenarios LIST] [--demo]" >&2; exit 2 ;;
   esac
 done
 [[ -n "$build" ]] || { echo "run-can-kernel-tests: --build is required" >&2; exit 2; }
@@ -237,7 +242,7 @@ EOF
   set +e
   "$here/qemu-boot.sh" --qemu "$qemu" --accel "$accel" --kernel "$vmlinuz" --initrd "$out/initramfs.cpio" \
     --append "console=ttyS0 quiet loglevel=3 panic=-1 oops=panic" --console "$out/console.log" \
-    --timeout 170 -- -m 768 -smp 2 -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
+    --timeout "$qemu_timeout" -- -m 768 -smp 2 -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
     -serial "file:$out/serial1.txt"
   qrc=$?
   set -e
