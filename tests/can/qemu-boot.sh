@@ -5,8 +5,8 @@
 #
 # Accelerator (--accel auto, the default): KVM where the KVM device is writable *and* a probe
 # guest prints its first console line within --probe-timeout seconds, else TCG. The probe boots
-# the same kernel with a verbose console and no initramfs (the kernel's banner is its first
-# line, within a second under KVM), then is killed. KVM inside some virtual machines opens
+# the same kernel with an early serial console and no initramfs (the boot stub's "Probing EDD"
+# is its first line, within a second under a working KVM), then is killed. KVM inside some virtual machines opens
 # fine and then runs nothing: such a guest printed nothing and was killed only by the test's
 # timeout; now the probe fails after a few seconds and the guest boots under TCG. What was
 # chosen, and why, is printed ("qemu-boot: accelerator: ...").
@@ -14,7 +14,10 @@
 # The guest itself: its serial console (-serial stdio) goes to --console FILE and to stdout as
 # it comes (carriage returns removed). If it has printed nothing after --first-line-timeout
 # seconds it is stopped with a message saying so; under KVM it is then booted once more under
-# TCG. --timeout bounds the whole boot.
+# TCG. --timeout bounds the whole boot. Give the guest earlyprintk=serial,ttyS0 in --append:
+# the kernel's first lines then come early in its boot, not from /init after it (under TCG on
+# the loaded 2-core machine: 19 s instead of 61 s). qemu's own messages (its stderr) are not
+# the guest's output; they are printed after it.
 #
 # Exit status: qemu's (isa-debug-exit makes it odd: 2 * guest status + 1), 124 when --timeout
 # ran out, 120 when the guest printed nothing. Everything qemu and its children start is
@@ -24,14 +27,14 @@
 #            [--qemu PROGRAM] [--accel auto|kvm|tcg] [--kvm-device PATH] [--timeout S]
 #            [--first-line-timeout S] [--probe-timeout S] [-- QEMU ARGS...]
 # Environment defaults: PKS_QEMU (qemu-system-x86_64), PKS_QEMU_ACCEL (auto), PKS_KVM_DEVICE
-# (/dev/kvm), PKS_QEMU_PROBE_S (8), PKS_QEMU_FIRST_LINE_S (90).
+# (/dev/kvm), PKS_QEMU_PROBE_S (8), PKS_QEMU_FIRST_LINE_S (60).
 set -euo pipefail
 
 qemu=${PKS_QEMU:-qemu-system-x86_64}
 accel=${PKS_QEMU_ACCEL:-auto}
 kvm_device=${PKS_KVM_DEVICE:-/dev/kvm}
 probe_s=${PKS_QEMU_PROBE_S:-8}
-first_s=${PKS_QEMU_FIRST_LINE_S:-90}
+first_s=${PKS_QEMU_FIRST_LINE_S:-60}
 timeout_s=170
 kernel=""
 initrd=""
@@ -77,7 +80,8 @@ boot() {
   : > "$file"
   local t0 pid tail_pid="" silent=0
   t0=$(now_ms)
-  timeout -k 2 "$secs" "$qemu" "$@" < /dev/null > "$file" 2>&1 &
+  # qemu's own messages (stderr) go elsewhere: only the guest's console counts as its output.
+  timeout -k 2 "$secs" "$qemu" "$@" < /dev/null > "$file" 2> "$file.stderr" &
   pid=$!
   if [[ $name != probe ]]; then
     tail -s 0.1 -n +1 -f --pid="$pid" "$file" 2>/dev/null | sed -u 's/\r//g' &
@@ -109,6 +113,7 @@ boot() {
     wait "$tail_pid" 2>/dev/null || true
     tr -d '\r' < "$file" > "$file.tmp" && mv "$file.tmp" "$file"
   fi
+  if [[ -s "$file.stderr" ]]; then sed 's/^/qemu: /' "$file.stderr" >&2; fi
   [[ $silent -eq 1 ]] && boot_rc=120
   return 0
 }
@@ -123,7 +128,7 @@ if [[ $accel == auto ]]; then
   else
     probe_log="$console.kvm-probe"
     boot probe "$(( probe_s + 5 ))" "$probe_s" "$probe_log" -accel kvm -cpu host -m 256 "${common[@]}" \
-      -kernel "$kernel" -append "console=ttyS0 earlyprintk=serial,ttyS0 loglevel=8 panic=-1" \
+      -kernel "$kernel" -append "console=ttyS0 earlyprintk=serial,ttyS0,115200 loglevel=8 panic=-1" \
       -serial stdio
     if [[ $boot_first_ms -ge 0 ]]; then
       accel=kvm; reason="the KVM probe guest printed its first console line after ${boot_first_ms} ms"

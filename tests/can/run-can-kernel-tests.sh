@@ -238,10 +238,13 @@ EOF
 
   # qemu-boot.sh picks the accelerator (KVM only where a probe guest prints within a few
   # seconds: KVM inside some virtual machines runs nothing) and stops a guest that prints
-  # nothing long before the timeout.
+  # nothing long before the timeout. With earlyprintk the kernel prints its first lines early
+  # in its boot (19 s after the start under TCG on the loaded machine); without it the first
+  # line was /init's, after 61 s.
   set +e
   "$here/qemu-boot.sh" --qemu "$qemu" --accel "$accel" --kernel "$vmlinuz" --initrd "$out/initramfs.cpio" \
-    --append "console=ttyS0 quiet loglevel=3 panic=-1 oops=panic" --console "$out/console.log" \
+    --append "console=ttyS0 earlyprintk=serial,ttyS0,115200 quiet loglevel=3 panic=-1 oops=panic" \
+    --console "$out/console.log" \
     --timeout "$qemu_timeout" -- -m 768 -smp 2 -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
     -serial "file:$out/serial1.txt"
   qrc=$?

@@ -3,8 +3,8 @@
 # The accelerator probe and the silent-guest stop of qemu-boot.sh, with fake qemus (CTest
 # test can_qemu_boot, ~5 s, no kernel and no KVM needed): shell scripts that take qemu's
 # arguments and hang without a word, or print a console line and exit as a guest would.
-#   1. KVM device there but KVM runs nothing (the fake hangs under -accel kvm): the probe fails
-#      within its timeout and the guest boots under TCG;
+#   1. KVM device there but KVM runs nothing (the fake hangs under -accel kvm, after a message
+#      of its own on stderr): the probe fails within its timeout and the guest boots under TCG;
 #   2. KVM works: chosen;
 #   3. no KVM device: TCG, no probe;
 #   4. a guest that prints nothing at all: stopped after the first-line timeout (exit 120) with
@@ -25,7 +25,9 @@ echo $$ >> "$FAKE_PIDS"
 accel=tcg
 for a in "$@"; do [ "$a" = kvm ] && accel=kvm; done
 case "$FAKE_MODE/$accel" in
-  kvm-hangs/kvm|silent/*) sleep 300; exit 0 ;;
+  # qemu's own message on stderr is not the guest's output: it must not pass the probe.
+  kvm-hangs/kvm) echo "qemu-system-x86_64: warning: a message of qemu's own" >&2; sleep 300; exit 0 ;;
+  silent/*) sleep 300; exit 0 ;;
 esac
 echo "Linux version fake ($accel)"
 echo "can-test: guest up"
