@@ -2,7 +2,8 @@
 #   make demo    installs what it misses, builds, runs the main job: a quick simulated user study
 #                (docs/study.md) into build/demo/, its table printed, its figures written
 #   make study   the full simulated study (12 participants) and the replay of the real
-#                recordings into build/study/; make study-sensitivity the sensitivity runs
+#                recordings into build/study/; make study-sensitivity the sensitivity runs;
+#                make study-golden rewrites the golden test's checksums (tests/study/golden/)
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60)
@@ -25,7 +26,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
 	bench clean regen \
-	can-test can-demo embedded tune
+	can-test can-demo embedded tune study-golden
 
 all: build
 
@@ -40,6 +41,12 @@ configure: deps $(BUILD)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# GCC 12's and clang 14's sanitizer runtimes loop on AddressSanitizer:DEADLYSIGNAL where the
+# kernel randomises mmap with more than 28 bits (vm.mmap_rnd_bits = 32 on some kernels and CI
+# runners); there the sanitized tests run with ASLR off (cmake/RunFuzzer.cmake does the same).
+SAN_RUN = $(shell b=$$(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo 0); \
+	[ "$$b" -gt 28 ] && setarch $$(uname -m) -R true 2>/dev/null && echo setarch $$(uname -m) -R)
+
 $(ASAN_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 
@@ -52,7 +59,7 @@ test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	@tools/deps.sh test
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-		ctest --output-on-failure -j $(JOBS) -LE no-asan
+		$(SAN_RUN) ctest --output-on-failure -j $(JOBS) -LE no-asan
 
 $(FUZZ_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPKS_SANITIZE=ON -DPKS_FUZZ=ON \
@@ -101,6 +108,12 @@ study: build
 	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --out $(BUILD)/study/fetch-paper
 	$(BUILD)/bin/pks-replay $(wildcard ../shared/data/fetch-teleop/*.bag) --out $(BUILD)/study/replay
 
+# Rewrites tests/study/golden/ (the study_golden test's checksums) from a short run of this
+# build: only after an intended change of results, then `make study` for docs/study.md.
+study-golden: build
+	/usr/bin/python3 tests/study/study_golden.py --study $(BUILD)/bin/pks-study --source . \
+		--out $(BUILD)/study-golden --update
+
 STUDY_SENSITIVITY = fetch-paper-alpha fetch-paper-reward fetch-paper-hysteresis fetch-cube-near fetch-cube-far fetch-paper-100hz
 study-sensitivity: build
 	for s in $(STUDY_SENSITIVITY); do \
@@ -121,6 +134,7 @@ bench: build
 	@tools/deps.sh bench
 	@mkdir -p $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-run $(BUILD)/bench
+	$(BUILD)/bin/pks-bench-deadline $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-core-run $(BUILD)/bench
 
 regen:

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -127,6 +128,25 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
   return res;
 }
 
+namespace {
+// Folds the bits of every sample into an FNV-1a hash (TrialResult::trajectory).
+void hash_samples(const std::vector<Sample>& samples, std::uint64_t* h) {
+  auto word = [h](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    for (int i = 0; i < 8; ++i) {
+      *h ^= (b >> (8 * i)) & 0xffu;
+      *h *= 0x100000001b3ULL;
+    }
+  };
+  for (const Sample& s : samples) {
+    word(s.t);
+    for (int j = 0; j < 7; ++j) word(s.q(j));
+    for (int j = 0; j < 6; ++j) word(s.u(j));
+  }
+}
+}  // namespace
+
 TrialResult run_trial(const Scenario& sc, const OperatorParams& op, int task, int controller,
                       std::uint64_t seed, int participant) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -138,6 +158,7 @@ TrialResult run_trial(const Scenario& sc, const OperatorParams& op, int task, in
   std::vector<AttemptResult> failed;
   for (int a = 0; a < sc.attempts; ++a) {
     AttemptResult ar = run_attempt(sc, op, task, sc.controllers[controller], seed, participant, a);
+    hash_samples(ar.samples, &tr.trajectory);
     tr.detours += ar.detours;
     tr.mode_switches += ar.mode_switches;
     tr.search_units += ar.search_units;
@@ -292,6 +313,12 @@ std::string json_str(const std::string& s) {
   return o + "\"";
 }
 
+std::string hex16(std::uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
 void open_or_throw(std::ofstream& f, const std::string& path) {
   f.open(path);
   if (!f) throw std::runtime_error("cannot write " + path);
@@ -306,7 +333,7 @@ void write_study(const Scenario& sc, const StudyOptions& opt, const StudyResult&
   std::ofstream f;
   open_or_throw(f, dir + "/trials.csv");
   f << "participant,task,controller,success,failures,time_s,path,joint,local_error,actions,hea,"
-       "idle,detours,mode_switches,search_units,cycles,scaled_cycles,target_switches,wall_s\n";
+       "idle,detours,mode_switches,search_units,cycles,scaled_cycles,target_switches,trajectory,wall_s\n";
   for (size_t i = 0; i < r.trials.size(); ++i) {
     const TrialResult& t = r.trials[i];
     f << t.participant << ',' << sc.tasks[static_cast<size_t>(t.task)].name << ','
@@ -314,8 +341,8 @@ void write_study(const Scenario& sc, const StudyOptions& opt, const StudyResult&
       << ',' << t.failures << ',' << t.time_s << ',' << t.metrics.path << ',' << t.metrics.joint
       << ',' << t.metrics.local_error << ',' << t.metrics.errors.size() << ',' << r.hea[i] << ','
       << t.metrics.idle << ',' << t.detours << ',' << t.mode_switches << ',' << t.search_units
-      << ',' << t.cycles << ',' << t.scaled_cycles << ',' << t.target_switches << ',' << t.wall_s
-      << '\n';
+      << ',' << t.cycles << ',' << t.scaled_cycles << ',' << t.target_switches << ',' << hex16(t.trajectory)
+      << ',' << t.wall_s << '\n';
   }
   f.close();
   open_or_throw(f, dir + "/bins.csv");

@@ -41,6 +41,10 @@ struct TrialResult {
   int detours = 0, mode_switches = 0;
   std::int64_t search_units = 0;
   int cycles = 0, scaled_cycles = 0, target_switches = 0;
+  // FNV-1a (64 bits) of the bit patterns of every recorded sample (t, q, u) of every attempt,
+  // in order: any change of a trajectory, down to its last bit, changes it (the golden test,
+  // tests/study/study_golden.py). trials.csv's column trajectory.
+  std::uint64_t trajectory = 0xcbf29ce484222325ULL;
   double wall_s = 0.0;
 };
 
