@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.16)
 project(predikcs VERSION 0.3.0 LANGUAGES C CXX)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # predikcs: the front door. `make` builds everything into build/ (programs in build/bin/).
 #   make demo    installs what it misses, builds, runs the main job: a quick simulated user study
 #                (docs/study.md) into build/demo/, its table printed, its figures written

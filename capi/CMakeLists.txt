@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # predikcs: the product. One static library holding the C ABI (capi/src) with the core and the
 # generated robots merged in, so that a user links one archive (and libm); capi/include/predikcs.h
 # is the only header on a user's include path. Compiled like core/: no exceptions, no RTTI.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks_add_fuzzer(NAME name SOURCES ... [LIBS ...] [CORPUS dir] [SECONDS s])
 #
 # A libFuzzer harness (clang, -fsanitize=fuzzer,address,undefined), built only in the fuzz

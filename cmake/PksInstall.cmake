@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `make install` (cmake --install): the C ABI as a user gets it.
 #   include/predikcs.h
 #   lib/libpredikcs.a                         (the core and the robots merged in)

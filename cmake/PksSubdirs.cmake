@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks_add_subdirectories(): adds every subfolder of the current source folder that has a
 # CMakeLists.txt, in sorted order. tests/, tools/ and fuzz/ use it so that each piece of work
 # owns its own subfolder and nobody edits a shared list.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks_add_test(NAME name SOURCES ... [LIBS ...] [ARGS ...] [LABELS ...] [TIMEOUT s])
 #
 # One CMocka test binary, built into build/tests/ and registered with CTest. Every test binary

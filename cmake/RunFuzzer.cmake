@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Runs one libFuzzer harness for SECONDS over a working copy of SEED_CORPUS (cmake -P script).
 # Fails on any crash, sanitizer report or leak; prints libFuzzer's final statistics, which
 # include the number of executions and executions per second.

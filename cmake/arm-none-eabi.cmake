@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # CMake toolchain file: bare-metal Arm Cortex-M with Debian's gcc-arm-none-eabi and newlib
 # (tools/deps.sh embedded installs them). Used by the firmware build in embedded/:
 #   cmake -S embedded -B build/embedded -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake

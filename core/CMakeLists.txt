@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # core/: the engine. No OS header, no allocation, no exceptions, no RTTI (checked by
 # tests/core/check_symbols.sh on the built objects and by tests/core/test_no_malloc).
 add_library(pks_core STATIC

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The firmware build: core/, the generated robots and capi/ compiled for a Cortex-M7 with the
 # embedded warning set, linked with the closed-loop scenario into a test firmware for qemu's
 # mps2-an500. A separate CMake project (it needs the cross toolchain); `make embedded` drives it:

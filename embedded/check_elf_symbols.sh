@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fails when a linked firmware defines or references heap, exception or RTTI symbols: malloc and
 # friends, operator new/delete (the 32-bit manglings), the C++ ABI runtime (__cxa_*), unwinding.
 # Usage: check_elf_symbols.sh NM FIRMWARE.elf

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """The embedded check: builds the Cortex-M7 firmware, runs it in qemu, compares it with the host.
 
 Steps (each failure ends the run with a non-zero status):

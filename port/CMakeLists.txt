@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # port/: the port table (include/pks_port.h), the CAN protocol (pure encode/decode), the
 # controller's CAN link on the port table, and the Linux SocketCAN port.
 # The protocol and the link are freestanding C99 (no OS header, no allocation) so that firmware

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The controller's end of the CAN protocol (can_link.h). No OS header, no allocation. */
 #include "can_link.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* can_link.h: the controller's end of the CAN protocol (can_protocol.h), on a port table
  * (pks_port.h). It sends one VELOCITY frame per joint per cycle under one cycle counter, keeps
  * the newest joint state of every drive with its age, counts every frame it rejects and every

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The CAN protocol's encoders and decoders (docs/can-protocol.md). Pure C99: no OS header, no
  * allocation, no globals but constant strings. */
 #include "can_protocol.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* can_protocol.h: predikcs' CAN protocol between the controller and the joint drives, as pure
  * encode/decode functions. The byte layout is docs/can-protocol.md; port/predikcs.dbc describes
  * the same frames for CAN tools.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Writes port/predikcs.dbc: every frame of predikcs' CAN protocol (docs/can-protocol.md) for the
 default installation (controller node 0x01, the 7 drives of a 7-joint arm on nodes 0x11..0x17,
 default scales), for CAN tools (SavvyCAN, cantools, Vector CANdb++).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks_robots: the generated robots (robots/generated/, written by robots/regen.py from
 # robots/robots.txt and committed). The build never runs the generator, so a checkout builds
 # without Python; tests/robots/ checks that the committed files are what the generator writes.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Regenerates every robot of robots/robots.txt plus the registry.
 
 Usage: regen.py [--out-dir DIR] [--shared DIR]

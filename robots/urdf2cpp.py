@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """URDF -> straight-line C++ forward kinematics and geometric Jacobian for one serial chain.
 
 Usage:

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs the Debian packages a make target needs, only those that are missing.
 # Usage: tools/deps.sh GROUP...   (groups: build test bench demo study embedded can ros)
 # Checks each with `dpkg -s`; runs one `apt-get update` before the first install; uses sudo only

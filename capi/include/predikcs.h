@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* predikcs.h - the C ABI of predikcs: operator twist in, joint velocities out, for a redundant
  * arm, with the arm's spare degrees of freedom spent on staying maneuverable for what the
  * operator is about to command (PrediKCS; Rees, Brooks et al.).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // CPU detection and the choice of a variant (cpu_variant.hpp). Compiled in the baseline build
 // only: the other variants never choose.
 #include "cpu_variant.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // CPU variants of the C ABI (predikcs.h, "CPU variants"; docs/design.md).
 //
 // capi/src/predikcs.cpp, the core and the generated robots are compiled once per instruction

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The C ABI (capi/include/predikcs.h) over pks::Controller<Profile>: the caller's memory holds
 // one Instance<Profile>; this file validates every input, counts what it refuses and keeps the
 // output contract even when the core would not (a final check, counted as a guard fault).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks_reward_parse: the reward weights file (docs/tuning.md, "The weights file") read from a
 // caller's buffer into a pks_reward_t. No allocation, no libc I/O, no locale, every loop bounded
 // by the text's length; the output is written only when the whole text is valid.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "pks/kinematics.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What the firmware's start-up code offers the test program: stack painting (the test program's
  * hooks measure the high-water mark of each call against FW_STACK_PAINT). */
 #ifndef PKS_FW_FIRMWARE_H

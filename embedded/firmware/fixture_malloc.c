@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A firmware that allocates: embedded/check_elf_symbols.sh must refuse it (make embedded
  * checks that the checker fails here, so that a passing check means something). */
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The test firmware: runs the closed-loop scenario (embedded/scenario) on the Cortex-M7 and
 // prints its lines through semihosting, plus '#' lines of what only the target can measure:
 // the stack depth of every bracketed library call (stack painting) and the memory in use.

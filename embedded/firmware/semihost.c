@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Arm semihosting calls: r0 = operation, r1 = parameter block, `bkpt 0xab` on M-profile. */
 #include "semihost.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Arm semihosting (the debugger-call convention qemu implements with -semihosting): the
  * firmware's only way to the outside world, so that it needs no UART driver and no C library
  * I/O (newlib's printf would bring malloc). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Start-up code for the MPS2 AN500 (Cortex-M7) under qemu: vector table, FPU enable, .data and
  * .bss set-up, stack painting (for the measured stack depth), then main(). newlib's crt0 is not
  * used: rdimon's has no vector table for these boards. */

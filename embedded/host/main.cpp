@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host twin of the firmware: the same scenario, built with the host compiler in the normal
 // build, printing the same lines to stdout. Usage: pks-embedded-host [CYCLES UNITS]
 #include <cstdio>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A qemu TCG plugin that counts guest instructions between marker functions of the firmware.
  *
  * Arguments: out=FILE and mark=ADDR (hex, repeated). The first mark is the "begin" marker, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The few declarations of qemu's TCG plugin API (version 1, qemu 7.x) that icount.c uses.
  * Debian ships qemu with the plugin loader compiled in but without the qemu-plugin.h header, so
  * these are written from the documented API; qemu checks qemu_plugin_version at load time. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The closed-loop scenario (see scenario.hpp). The controller is used through the C ABI only;
 // the simulated arm uses pks::plant_step_closed from core/ (the plant is not part of the
 // controller, it stands for the real arm).

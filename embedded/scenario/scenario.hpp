@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The closed-loop scenario that runs on the Cortex-M7 firmware and, unchanged, on the host: a
 // simulated operator drives the Fetch arm (tip gripper_link) through four goals with PrediKCS
 // (the paper's long-horizon preset, mcu profile) searching under a per-cycle unit budget; the

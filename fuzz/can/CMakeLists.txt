@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fuzz_can_decoders: the CAN decoders and the controller's receive path (port/), fed frames of
 # any identifier, length and flags. Seeds: one valid frame of each message and a few near misses.
 include(${CMAKE_SOURCE_DIR}/port/UsePort.cmake)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer harness for the CAN decoders (port/can_protocol.h) and the controller's receive
  * path (port/can_link.h). The input is a sequence of 14-byte records, each one frame as a port
  * could deliver it: id (4 bytes LE, any value), len (1 byte, any value, even > 64), flags (1

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fuzz_capi: random call sequences over every entry point of the C ABI (fuzz_capi.c).
 pks_add_fuzzer(NAME fuzz_capi SOURCES fuzz_capi.c LIBS predikcs
                CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus SECONDS ${PKS_FUZZ_SECONDS})

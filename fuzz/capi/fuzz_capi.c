@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer harness: random call sequences with random inputs over every entry point of the C
  * ABI. The first bytes choose a configuration; the rest is a program of calls. After every call
  * it asserts the guarantees of predikcs.h: the exact status the documented validation order

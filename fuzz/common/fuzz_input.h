@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Decoding libFuzzer's bytes into values for the C API harnesses (C99, header-only). A value is
  * drawn in one of a few modes chosen by a byte: mostly inside the documented range (so that
  * the deep paths are reached), sometimes just outside it, sometimes a special value (NaN, Inf,

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 # Writes the committed seed corpora of fuzz/capi and fuzz/config (run from anywhere; stdlib
 # only; deterministic). The seeds are small: libFuzzer grows its own corpus from them, in a
 # working copy (cmake/RunFuzzer.cmake), never in these folders.

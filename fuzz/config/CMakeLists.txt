@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fuzz_config: configuration and initialisation of the C ABI (fuzz_config.c).
 pks_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.c LIBS predikcs
                CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus SECONDS ${PKS_FUZZ_SECONDS})

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer harness: configuration and initialisation. pks_config_default with random presets
  * and names (unterminated ones too), then a config changed field by field (values inside,
  * just outside and far outside their ranges, NaN, Inf, raw bits) or overwritten with raw bytes,

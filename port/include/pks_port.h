@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* pks_port.h: the port table, the only way predikcs' firmware-side code reaches the outside
  * world (a monotonic clock, a CAN controller, a log). Modelled on libcanard's now/tx/rx vtable:
  * the code that uses it includes no OS header, and a test replaces any entry to inject faults

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The Linux SocketCAN port (pks_socketcan.h). */
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE /* ppoll */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* pks_socketcan.h: the Linux port. Fills a pks_can_port_t (pks_port.h) from a SocketCAN raw
  * socket and CLOCK_MONOTONIC.
  *

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/bag: the ROS bag reader (tools/bag) on the real recordings in ../shared/data/fetch-teleop.
 find_package(BZip2 REQUIRED)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Test-side bag surgery, written apart from the reader on purpose: it walks the top-level records
 // on its own, so the reader is checked against an independent parse.
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Runs pks-bag-dump on a recording (cmake -DDUMP=... -DBAG=... -P check_bag_dump.cmake) and checks
 # the summary and the JSON Lines output against SOURCE.md's facts for sample_bags_baseline.bag.
 execute_process(COMMAND ${DUMP} ${BAG} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

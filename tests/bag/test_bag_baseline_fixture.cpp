@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The golden fixture: sample_bags_baseline.bag was recorded with the minimum-norm controller
 // qdot = J^+ u (tip wrist_roll_link, undamped; ../shared/notes/original-implementation.md), so the
 // recorded joint_velocity_command must equal J^+ u computed from our generated Fetch kinematics

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The ROS bag reader on the four real Fetch recordings (counts and spans from
 // ../shared/data/fetch-teleop/SOURCE.md), on bz2-recompressed copies of them, and on damaged
 // copies, which must give a clear error and never a crash (this also runs under ASan+UBSan).

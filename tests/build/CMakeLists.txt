@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Warnings that cannot depend on the machine: the translation units whose code depends on the
 # target CPU, compiled (only) for the CPUs users build on, with GCC and clang, under -Werror
 # (tests/build/march_matrix.py). In the release x86-64 build; it reads compile_commands.json.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Compiles the translation units whose code depends on the target CPU (the C ABI with the whole
 core inlined, the core's own and the generated robots') for one compiler and one -march, with
 the build's own flags (compile_commands.json) and -Werror, compile only. A warning that only

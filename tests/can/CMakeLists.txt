@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/can: the CAN protocol (exhaustive), the controller's link through a fake port table
 # (fault injection), and the tests on a real Linux kernel's virtual CAN (can_kernel).
 include(${CMAKE_SOURCE_DIR}/port/UsePort.cmake)

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The CAN scenarios on a real kernel's virtual CAN. Runs inside the qemu guest that
 # run-can-kernel-tests.sh boots (busybox sh), or directly on a host whose kernel has vcan.
 # POSIX sh only. Environment:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A scripted port table for the CAN link tests: frames queued for can_rx, every can_tx
 // recorded, the transmit answer and the clock set by the test (fault injection through the
 // port table: a full queue, a failing controller, error events, a clock that jumps).

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Independent decoder of predikcs' CAN protocol (docs/can-protocol.md) for candump captures.
 
 It shares no code with the C implementation: the CRCs, layouts and sequence rules are written

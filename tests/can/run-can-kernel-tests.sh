@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The CAN tests on a real Linux kernel (CTest test can_kernel, `make can-test`, `make can-demo`).
 #
 # Where this host's kernel has vcan (`ip link add ... type vcan` works) the scenarios run here.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The controller's CAN link (port/can_link.h) through a scripted port table: commands and
 // their sequence numbers, feedback and its age, every kind of rejected frame, and faults
 // injected through the table (error-passive, bus-off, a full transmit queue, a failing

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cyclic path of the CAN link (poll, feedback, send) and every encoder and decoder run
 // with allocation trapped (tests/common/alloc_guard): any malloc or free while armed fails.
 // The port here is a fixed ring, so that only the code under test could allocate.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Exhaustive tests of the CAN protocol's pure encoders and decoders (port/can_protocol.h):
 // every identifier, every length, every sequence number, every field value of the small fields,
 // every 1-, 2- and 3-bit corruption of the checked bytes, the sequence trackers against their

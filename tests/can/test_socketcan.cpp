@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SocketCAN port (port/socketcan) on a real kernel's virtual CAN interface. Not a CTest test
 // of its own: it needs vcan, so tests/can/run-can-kernel-tests.sh runs it where vcan exists (the
 // host, or a Debian kernel under qemu) with the interface names in PKS_CAN_IFACE (an up vcan

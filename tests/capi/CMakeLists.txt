@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Black-box tests of the C ABI: C99 programs that include predikcs.h and nothing of core/, and
 # link the `predikcs` library as a user would.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers of the C API tests (C99, header-only): controller memory from the heap, aligned by
  * hand (the library never allocates; where its state lives is the caller's choice), a valid
  * input, and a small deterministic generator. */

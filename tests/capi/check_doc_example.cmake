@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Fails unless DOC contains EXAMPLE verbatim (the documented loop is the tested one).
 file(READ ${DOC} doc)
 file(READ ${EXAMPLE} example)

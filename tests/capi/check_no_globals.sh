@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fails when a static library has writable data (.data, .bss and their thread-local kinds):
 # the library keeps no state outside the caller's memory, so several controllers can coexist
 # and nothing needs a lock. Read-only data (.rodata, .data.rel.ro) is fine. Usage: LIB.a...

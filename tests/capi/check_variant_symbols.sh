@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fails when a CPU variant's object (capi/CMakeLists.txt, PKS_CPU_VARIANTS) defines any global
 # code symbol, or lacks its table: every function compiled for AVX2 or AVX-512 must be local to
 # that object, or the linker could pick it for a baseline caller (SIGILL on an older CPU); any

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Compiles predikcs.h alone (twice, for the guard) as strict C99 and as C++98/C++17, with every
  * type and macro used once, so that a warning anywhere in the header fails the build
  * (tests/capi/CMakeLists.txt runs the compilers with -Werror). */

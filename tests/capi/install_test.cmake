@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `cmake --install` of the build into WORK/prefix, then two out-of-tree builds of
 # CONSUMER/main.c against that prefix only: one with find_package(predikcs) (CONSUMER's
 # CMakeLists.txt), one with pkg-config and the C compiler alone (proving a C link needs nothing

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The output guarantees of pks_step (predikcs.h), as one checker shared by the C API tests and
  * the fuzzers. Black-box: it knows only what the header says. C99, header-only.
  *

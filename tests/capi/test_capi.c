@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Black-box tests of the C ABI (predikcs.h only, no core header): one test per status code and
  * per behaviour the header promises. Written in C99, like a firmware user's code. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Every entry point of the C ABI, for every preset and both profiles, with allocation trapped
  * (tests/common/alloc_guard.c): not one malloc, calloc, realloc or free, at init or per cycle.
  * The controller memory itself comes from the test, before the guard is armed. Not run under

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Randomized test of the C ABI: many short episodes, each a random configuration (profile,
  * preset, robot, narrowed limits, guards, clock or none, goals or none) driven through random
  * cycles: a plant that follows the output, gamepad-like twists, operator silences, gripper

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The CPU variants of the library (predikcs.h, "CPU variants") against each other, bit for bit:
  * the same configurations, inputs and unit budgets through every variant this CPU runs, forced
  * with cpu_variant; every output (velocities, flags, targets, manipulability, units) and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "alloc_guard.h"
 
 #include <stdio.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Runtime half of the no-allocation rule: a test binary that links alloc_guard.c replaces
  * malloc/calloc/realloc/free (and, in C++, operator new/delete forward to malloc), and counts
  * every allocation made while the guard is armed. Not usable under ASan, which owns malloc:

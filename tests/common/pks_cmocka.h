@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* One way to include CMocka from C and C++ test files.
  * Include it after every C++ standard header: CMocka's fail() macro collides with
  * std::basic_ios::fail(). Debian's cmocka.h has no extern "C" of its own. */

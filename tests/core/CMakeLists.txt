@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 pks_add_test(NAME test_core_math SOURCES test_core_math.cpp LIBS pks_core)
 pks_add_test(NAME test_plant SOURCES test_plant.cpp LIBS pks_core)
 pks_add_test(NAME test_rng SOURCES test_rng.cpp LIBS pks_core)

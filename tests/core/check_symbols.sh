@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fails when a static library of the no-allocation code (core/, capi/, generated robots)
 # references the heap, exceptions or RTTI. Usage: check_symbols.sh LIB.a...
 # This is the mechanical half of the rule; tests/core/test_no_malloc is the runtime half.

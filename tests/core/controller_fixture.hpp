@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared set-up for the controller tests: the Fetch arm (tip gripper_link), random states
 // within limits and random gamepad-like twists, all from a seeded generator.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Intrusive tests of the controllers: output guarantees over random states (property tests),
 // determinism, and one test per defect of the authors' code (../shared/notes).
 //

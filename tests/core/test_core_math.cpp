@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Intrusive tests of core/ math that needs no robot: angle wrapping, pose distance,
 // pseudoinverse and nullspace properties on random Jacobians.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The PrediKCS rollout lanes (core/include/pks/rollout_lanes.hpp) against the one-rollout-at-a-
 // time search, bit for bit: two controllers, one on the desktop profile (lanes) and one on the
 // same profile with lanes turned off, get the same inputs and step budgets over many cycles.

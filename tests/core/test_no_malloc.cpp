@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Runs thousands of cycles of every controller with allocation trapped: any malloc, calloc,
 // realloc or free (operator new ends in malloc) while armed fails the test. Also proves that the
 // guard itself works. Not run under ASan (ASan owns malloc): label no-asan.

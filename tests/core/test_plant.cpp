@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The closed-form plant equals the substep reference model within 1e-12 rad (positions) and
 // 1e-12 rad/s (velocities) over random states, commands, limits and durations.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PrediKCT (core/include/pks/predikct.hpp) against a reference: the straightforward build of
 // the same tree (one Chain::evaluate and manipulability_gradient() per MC node, one
 // Chain::evaluate and transition_reward() per candidate, the whole state in every node), which is

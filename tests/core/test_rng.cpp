@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The generator: reproducible streams, and normal() is a faithful standard normal (each draw is
 // the normal quantile of its uniform to 1.2e-9 relative, checked by a Newton step on erfc; and
 // the sample moments match).

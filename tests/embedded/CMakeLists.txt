@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The host side of the embedded check (embedded/, `make embedded`): the scenario's host twins,
 # the qemu instruction-counting plugin, and the CTest test that builds the Cortex-M7 firmware,
 # runs it in qemu and compares its output with the host's bit for bit.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Generated kinematics against an independent implementation (KDL, from the same URDFs read at
 # run time from PKS_SHARED_DIR), and finite-difference checks of the analytic derivatives.
 include(${CMAKE_CURRENT_SOURCE_DIR}/KdlOracle.cmake)

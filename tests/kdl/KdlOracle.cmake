@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The KDL oracle: KDL + kdl_parser + urdfdom, for tests and benchmarks only (never linked into
 # pks_core or pks_robots). Sets PKS_KDL_LIBRARIES and PKS_KDL_INCLUDE_DIRS in the caller's scope.
 #

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The generated kinematics against an independent oracle: KDL, built by kdl_parser from the same
 // URDF (read at run time from PKS_SHARED_DIR), on random joint vectors; and the analytic
 // Jacobian, Jacobian derivative and manipulability gradient against central finite differences

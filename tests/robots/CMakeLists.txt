@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Tests of the URDF -> C++ generator and the generated robots (robots/).
 
 # The mixed.urdf fixture is generated at build time, so test_robots also checks that the

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Every refusal of robots/urdf2cpp.py: exit code 2, a one-line message on stderr that names the
 file, the element and the reason, no Python traceback, and no file written.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """The committed robots/generated/ is exactly what robots/regen.py writes.
 
 Usage: check_regen.py REPO SHARED WORK_DIR [--tamper]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """pks-robot-check end to end on the Fetch arm (torso_lift_link -> gripper_link).
 
 Usage: check_robot_check.py PKS_ROBOT_CHECK FETCH_URDF WORK_DIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The generated robots: golden poses, URDF metadata, the registry, and self-consistency of the
 // emitted code (fk_jacobian == fk + jacobian; Jacobian == central differences of fk). Every
 // robot of robots/robots.txt and the tests/robots/fixtures/mixed.urdf fixture (generated at

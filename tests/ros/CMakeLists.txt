@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ROS 1 tests (docs/ros.md): a real roscore on a free port of 127.0.0.1, predikcs_node, the arm
 # simulator, rospy / rostopic / rosbag / roslaunch clients. Debian's ROS Python modules import
 # only under /usr/bin/python3. Skipped only when tools/ros found no ROS at configure time, which

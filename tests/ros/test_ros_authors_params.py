@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """The authors' launch-file parameters start predikcs_node and produce a run; bad parameters
 stop it at start with a message naming the parameter (docs/ros.md).
 

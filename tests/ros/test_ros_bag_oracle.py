@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """python3-rosbag (ROS's own reader) as the oracle of tools/bag's hand-written reader
 (docs/ros.md, docs/recordings.md).
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """predikcs_node against a real roscore, the arm simulator and a rospy client (docs/ros.md).
 
   test_ros_node.py BINDIR PRESET

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """A real recording's twists through predikcs_node on simulated time (docs/ros.md).
 
   test_ros_replay.py BINDIR RECORDING.bag

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A short study run is deterministic: the same seed gives bit-identical results whether it runs
 // on one worker thread or two (every trial's generators depend on seed, participant, task and
 // attempt only), and another seed gives other results.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Inverse kinematics (tools/study/src/ik.cpp): every pose the paper's scenarios use is reachable
 // (the issue: "show with IK that every goal pose is reachable"), an out-of-reach pose is reported
 // and refused, and the IK-target controller follows a twist from the start pose.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The study's measures (section 4.3.3) on tiny trajectories computed by hand: eq. 22, Local
 // Error, Path Distance, Joint Distance (continuous joints wrapped), idle steps, the High Error
 // threshold (95th percentile, numpy's linear rule) and the Fig. 6 bins.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The simulated operator (tools/study/src/operator.cpp) on an easy scenario with the min-norm
 // controller: it reaches every goal of the task within its tolerances, issues gamepad commands
 // only (one mode at a time, per-axis caps), and emits the gripper events; the population draw is

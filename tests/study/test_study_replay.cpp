@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-replay's core (tools/replay/replay.cpp) on the real sample recording: the twist stream at
 // its recorded timing through every controller, deterministic, with PrediKCS on the line
 // operator model, and the real arm's own trajectory measured the same way.

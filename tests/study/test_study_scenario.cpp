@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scenario file reader (tools/study/src/scenario.cpp): the shipped scenarios parse with the
 // values they state, includes override by name, and every malformed file is refused with its
 // file and line in the message.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/tune: the reward weights file and its C-ABI parser (pks_reward_parse), the generated
 # firmware initialiser (tuning/predikcs_reward_tuned.h), and pks-tune (tools/tune).
 

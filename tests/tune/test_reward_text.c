@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* pks_reward_parse (capi/src/reward_text.cpp) and the generated firmware initialiser
  * (tuning/predikcs_reward_tuned.h): black-box, C99, predikcs.h only. Every malformed case
  * returns its documented status and leaves the output untouched. */

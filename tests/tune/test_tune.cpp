@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-tune (tools/tune): the weights file round trip, the generated header, the study's
 // `weights FILE` controller key, and the quick mode's determinism (same seed, same bytes).
 #include <sys/stat.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tools/bag: ROS 1 bag reader (pks_rosbag) and the pks-bag-dump program. Offline code: it may
 # allocate and throw, so it never links into core/ or capi/.
 find_package(BZip2 REQUIRED)

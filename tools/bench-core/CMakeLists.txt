@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks-bench-core: controller benchmarks (fast path, search throughput, PrediKCT, anytime curve).
 add_executable(pks-bench-core bench_core.cpp)
 target_compile_options(pks-bench-core PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-bench-core OUTDIR: the controller benchmarks of `make bench` (docs/benchmarks.md).
 //   - fast path latency per call (median, p99.9) with a populated PrediKCS window;
 //   - PrediKCS search throughput at k = 7 rollouts of 15 steps (long-horizon preset), one core,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Benchmarks (Google Benchmark) and their runner, pks-bench-run (`make bench`). KDL is linked
 # here only as the speed reference; nothing here is part of pks_core or pks_robots.
 

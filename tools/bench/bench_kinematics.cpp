@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Kinematics micro-benchmarks (Google Benchmark), run by pks-bench-run: the generated
 // fetch_gripper FK + Jacobian against KDL on the same chain and the same joint vectors, and the
 // per-cycle pseudoinverse / nullspace work of the controller (eq. 1, eq. 2).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks-can-drive-sim (simulated joint drives on a CAN interface) and pks-can-frame (frames of
 # the protocol in cansend's syntax). Linux only: they run on SocketCAN.
 include(${CMAKE_SOURCE_DIR}/port/UsePort.cmake)

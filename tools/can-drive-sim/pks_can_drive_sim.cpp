@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-can-drive-sim: simulated joint drives on a CAN interface, the other end of predikcs' CAN
 // protocol (docs/can-protocol.md). One drive per joint of a robot from the registry:
 //   - follows VELOCITY frames while ENABLED, within the joint's velocity and position limits and

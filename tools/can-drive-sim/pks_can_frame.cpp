@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-can-frame: prints one frame of predikcs' CAN protocol in cansend's syntax (ID#HEX), for
 // tests and for poking at drives by hand (docs/can-protocol.md).
 //   pks-can-frame velocity NODE RAD_S SEQ      VELOCITY for drive NODE

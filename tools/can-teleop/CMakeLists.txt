@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks-can-teleop: the firmware-like teleoperation loop on CAN (predikcs.h + port/).
 include(${CMAKE_SOURCE_DIR}/port/UsePort.cmake)
 if(TARGET pks_port_socketcan AND TARGET predikcs)

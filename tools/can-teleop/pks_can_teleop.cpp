@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-can-teleop: a firmware-like teleoperation loop on CAN. Every 10 ms it reads the joint
 // states the drives sent (port/can_link.h over the SocketCAN port), takes the operator's twist
 // (a simulated operator doing the study's task, or a recording), runs pks_step (predikcs.h)

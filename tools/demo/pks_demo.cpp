@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-demo: the Fetch arm follows a scripted operator twist from the authors' start pose, once
 // per controller, and prints how well each follows it. The script reaches down and back toward
 // the base, where the elbow limit stops min-norm (../shared/notes/fetch-task-geometry.md).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tools/replay: pks-replay, real recordings through the study's controllers (docs/study.md).
 # pks_study (tools/study) is added after this folder; CMake resolves the name at generation.
 find_package(Threads REQUIRED)

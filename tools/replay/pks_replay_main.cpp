@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-replay: real operators' twist streams through every controller (docs/study.md, "Replay of
 // real recordings").
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replay of real teleoperation recordings (docs/study.md, "Replay of real recordings"): the
 // operator twists of a Fetch recording (../shared/data/fetch-teleop), at their recorded timing,
 // through a controller and the simulated arm, from the recording's first joint state. The goals

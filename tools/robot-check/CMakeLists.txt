@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pks-robot-check: a URDF chain's tip pose and Jacobian from the generated code, for comparison
 # with other kinematics libraries. A Python script with this checkout's absolute paths baked in,
 # copied into build/bin/.

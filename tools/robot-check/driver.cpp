@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Driver of pks-robot-check: reads joint values from stdin, one pose per line, and prints the
 // generated robot's tip pose and Jacobian (format in docs/kinematics.md). Compiled by
 // pks-robot-check together with the robot it just generated (namespace pks::robots::checked).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tools/ros: predikcs_node (the ROS 1 node around the C ABI), the arm simulator of its tests and
 # demo, pks-ros-check, and the recording-to-twist-bag converter (docs/ros.md).
 # Debian's ROS 1 packages (`tools/deps.sh ros`, installed by make test and make ros-demo) through

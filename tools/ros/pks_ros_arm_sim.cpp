@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks_ros_arm_sim: a small simulated Fetch arm for the tests and the demo (docs/ros.md).
 //
 // Integrates the commanded joint velocities (sensor_msgs/JointState `joint_commands`, velocity

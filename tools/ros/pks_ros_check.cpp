@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-ros-check: checks a bag recorded (rosbag record) from predikcs_node's cycle log
 // (~cycle, std_msgs/String JSON: every input pks_step saw and its output, 17 digits), docs/ros.md.
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A real ROS 1 graph for the tests, the demo and the jitter measurement (docs/ros.md): roscore on a free port of 127.0.0.1, nodes
 as child processes in their own process groups, everything killed at the end, also on failure.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // predikcs_node: a ROS 1 node around the C ABI (capi/include/predikcs.h), docs/ros.md.
 //
 // It runs in place of the authors' PrediKCS/PrediKCT controller nodes (their topic and parameter

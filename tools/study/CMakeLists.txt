@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tools/study: the simulated teleoperation study (pks-study, docs/study.md). Offline code: it
 # allocates and throws, and it links Ceres (for the IK-target baseline and the reachability
 # check), which must never reach core/ or capi/.

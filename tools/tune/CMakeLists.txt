@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tools/tune: offline reward-weight tuning (pks-tune, docs/tuning.md). Offline code: it
 # allocates and throws, and it links Ceres, which must never reach core/ or capi/.
 # libceres-dev: `tools/deps.sh study` (part of `make deps`).

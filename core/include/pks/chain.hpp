@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The configured robot chain: the generated kinematics plus the (possibly narrowed) limits, and
 // one evaluation of everything a control law needs at a joint vector.
 #pragma once

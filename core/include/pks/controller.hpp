@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One controller interface for every algorithm, chosen at init: min-norm (eq. 1), damped least
 // squares, gradient projection (eq. 2), PrediKCT (section 3) and PrediKCS (section 4).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Kinematic math the controllers need: fixed-size, allocation-free, every cost stated.
 //
 // N is the number of joints (a compile-time constant); everything works on Eigen fixed-size

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Lanes: kLanes doubles side by side, one per rollout, for evaluating several rollouts of one
 // PrediKCS arm in lockstep (docs/design.md, "Rollouts in lanes").
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The transcendental functions the core uses (sin, cos, exp, log, atan2): inline, branch-light,
 // and the same bits on every IEEE-754 double target compiled with -ffp-contract=off (no libm
 // call, whose last bit differs between glibc and newlib). sqrt is IEEE-exact everywhere and

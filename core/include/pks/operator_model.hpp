@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Operator models p(u | s) behind one small interface (sections 3.1.2 and 4.2):
 //   kGoal  goal inference by softmax of the distance decrease (eqs. 18-20), belief reset on a
 //          gripper event, goal-directed sampled commands scaled to the last command's magnitude;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Run-time parameters of every controller, the compile-time profiles that bound them, and the
 // presets of the paper and of the authors' on-robot code.
 #pragma once

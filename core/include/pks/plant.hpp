@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The kinematic plant model T(s, qdot, dt) used inside rollouts and tree nodes (eq. 11):
 // per-joint velocity clamp, acceleration-limited Euler substeps, positions clamped at bounded
 // limits, continuous joints wrapped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // End-effector poses as the controllers use them: position and rotation matrix in the root
 // frame, and the few operations on them that the reward and the operator models need.
 #pragma once

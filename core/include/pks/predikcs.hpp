@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PrediKCS (section 4): a continuous-bandit search over nullspace targets q* (eq. 9) with
 // Voronoi Optimistic Optimization (4.1.2), k Monte Carlo rollouts per arm (eq. 11) scored by
 // their discounted return (eq. 12), a rolling window of tau seconds of arms (4.1.1) reused by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PrediKCT (section 3): a tree of alternating motion-candidate (MC) and user-prediction (UP)
 // layers, built breadth-first in a static node pool whose size follows from the profile's
 // maximum depth and branching, then valued from the leaves up (eqs. 5-8).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The one source of randomness in the core: xoshiro256** (Blackman & Vigna), seeded through
 // splitmix64, held by value in the controller state. No global state, no clock seeding: the
 // same seed and the same sequence of calls give the same numbers on every build.

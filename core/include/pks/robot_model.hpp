@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Immutable description of one serial chain, as emitted by robots/urdf2cpp.py.
 //
 // A RobotModel is const data plus four function pointers to straight-line generated code, so

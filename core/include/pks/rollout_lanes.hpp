@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PrediKCS rollouts in lanes: up to kLanes rollouts of one arm (the same start state, the same
 // target, each with its own goal and noise) advanced in lockstep, one lane per rollout
 // (docs/design.md, "Rollouts in lanes").

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # An out-of-tree C program built against an installed predikcs (tests/capi/install_test.cmake
 # builds it): find_package(predikcs) and the imported target are all it needs.
 cmake_minimum_required(VERSION 3.16)

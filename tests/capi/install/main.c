@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A user's first program: 1,000 cycles of PrediKCS on the Fetch arm, against the installed
  * header and library only, once for every CPU variant this machine runs (forced through
  * cfg.cpu_variant), which must all give the same outputs bit for bit. Exits non-zero if a call

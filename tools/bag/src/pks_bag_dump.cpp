@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-bag-dump BAG [--json]: what a ROS 1 bag holds (topics, counts, time span), or with --json
 // one JSON line per message (JSON Lines), ready for jq or a replay script. See docs/recordings.md.
 #include <charconv>

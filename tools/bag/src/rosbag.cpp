@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ROS bag 2.0 reader (format: http://wiki.ros.org/Bags/Format/2.0; summary in docs/recordings.md).
 //
 // A bag is the magic line followed by records. A record is

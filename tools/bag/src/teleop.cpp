@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // std_msgs/String decoding, the recordings' JSON subset, and the Fetch teleop sample reader.
 #include <charconv>
 #include <cmath>

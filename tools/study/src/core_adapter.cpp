@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The adapter between the study and the library: the ONLY file of the study that touches the
 // controllers of core/, and it does so through the C ABI (capi/include/predikcs.h) exactly as a
 // user's control loop would: pks_config_default(preset) + field overrides, pks_init in memory

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "pks_study/ik.hpp"
 
 #include <ceres/ceres.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The IK-target baseline, in the spirit of the paper's "RIK Target" controller (section 4.3):
 // each cycle, the pose reached by following the operator's twist for a short look-ahead time is
 // solved for by an optimisation-based IK (Ceres: pose terms weighted as eq. 22, a manipulability

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "pks_study/metrics.hpp"
 
 #include <algorithm>

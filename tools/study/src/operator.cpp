@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "pks_study/operator.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-study: the simulated teleoperation study of the paper's section 4.3 (docs/study.md).
 //
 //   pks-study --scenario FILE [--participants N] [--seed S] [--jobs J] --out DIR

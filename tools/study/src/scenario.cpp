@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scenario file reader. The format is line based (docs/study.md, "Scenario files"):
 // one statement per line, tokens separated by blanks, '#' starts a comment.
 #include "pks_study/scenario.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pks-tune: offline tuning of PrediKCS's reward weights with Ceres (docs/tuning.md).
 //
 //   pks-tune --train FILE [--train FILE...] [--heldout FILE...] --out DIR [--seed S]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "pks_tune/tune.hpp"
 
 #include <ceres/ceres.h>

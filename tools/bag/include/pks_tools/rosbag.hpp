@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Offline reader for ROS 1 bag files (format 2.0), the std_msgs/String payload and the JSON the
 // Fetch teleoperation recordings carry (../shared/data/fetch-teleop/SOURCE.md, docs/recordings.md).
 //

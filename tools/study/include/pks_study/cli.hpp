@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Command-line helpers shared by the offline programs (pks-study, pks-tune): options with values
 // and bounded integers, with one clear message and exit status 2 on a bad command line, and
 // mkdir -p.

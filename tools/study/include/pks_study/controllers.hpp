@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The controllers the study compares, behind one interface shaped like the C ABI's cycle
 // (capi/include/predikcs.h): goals in, then per cycle joint state + twist + gripper event in,
 // joint velocities out, with plain arrays.

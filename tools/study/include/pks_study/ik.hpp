@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Inverse kinematics by nonlinear least squares (Ceres, Levenberg-Marquardt), for two uses:
 //   - the reachability check of every pose a scenario uses (random restarts, pose terms only);
 //   - the IK-target baseline controller (pose + manipulability + smoothness terms).

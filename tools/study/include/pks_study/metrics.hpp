@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The study's measures, exactly as the paper's section 4.3.3 defines them, on recorded
 // trajectories (joint states and operator commands sampled at the record rate):
 //   Path Distance   sum of eq. 22 pose distances between consecutive end-effector poses;

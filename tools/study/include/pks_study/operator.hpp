@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Simulated gamepad operators (docs/study.md, "Simulated operators"). They are NOT the
 // controllers' operator model: each has its own gain, stick noise, reaction delay, mode-switch
 // dwell, dead zone, release lag (overshoot), tolerances, patience and detour habit, and works

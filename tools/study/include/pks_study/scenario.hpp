@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenario files for the simulated teleoperation study (docs/study.md, "Scenario files"): the
 // robot and its start pose, named poses and the goals the goal-based operator model knows, the
 // tasks as portions of phases, the simulated operator population, rates, budgets and the

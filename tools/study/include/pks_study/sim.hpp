@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The simulated study: a kinematic Fetch arm (the URDF's position and velocity limits plus the
 // scenario's acceleration limit, pks::plant_step_closed at the plant rate), a simulated
 // operator, and a controller, run task by task (section 4.3.1's rules: a portion over the

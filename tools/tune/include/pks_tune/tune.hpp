@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Offline tuning of PrediKCS's reward weights (docs/tuning.md). Tool code: it allocates, throws
 // and links Ceres, none of which reaches core/ or capi/.
 //
