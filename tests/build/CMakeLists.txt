@@ -2,6 +2,9 @@
 # Warnings that cannot depend on the machine: the translation units whose code depends on the
 # target CPU, compiled (only) for the CPUs users build on, with GCC and clang, under -Werror
 # (tests/build/march_matrix.py). In the release x86-64 build; it reads compile_commands.json.
+# Every source file carries its licence (tests/build/check_spdx.py), in every tree.
+add_test(NAME check_spdx COMMAND ${PKS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py
+                                 ${CMAKE_SOURCE_DIR})
 if(PKS_SANITIZE OR PKS_FUZZ OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   return()
 endif()
