@@ -157,24 +157,33 @@ void kct_decisions(double* median_us, double* p999_us, int* nodes) {
 constexpr double kOriginalArmsPerS = 1160.0;
 constexpr double kOriginalKctDecisionUs = 9700.0;
 
-// The same measurement as throughput(), through the C ABI with a forced CPU variant: search
-// throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
-// or library lacks the variant.
-bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps) {
-  if (!pks_cpu_variant_supported(v)) return false;
+// A C ABI controller of `preset` on the Fetch (fetch_gripper) with a forced CPU variant, in
+// memory *mem owns; exits on failure (the variant is supported: the callers check).
+pks_controller_t* capi_make(pks_preset_t preset, std::uint64_t seed, pks_cpu_variant_t v,
+                            std::unique_ptr<unsigned char[]>* mem) {
   pks_config_t cfg;
-  if (pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper") != PKS_OK) std::exit(1);
-  cfg.seed = 2;
+  if (pks_config_default(&cfg, preset, "fetch_gripper") != PKS_OK) std::exit(1);
+  cfg.seed = seed;
   cfg.cpu_variant = v;
   const size_t size = pks_controller_size(cfg.profile);
-  std::unique_ptr<unsigned char[]> mem(new unsigned char[size + PKS_CONTROLLER_ALIGN]);
-  void* p = mem.get() + (PKS_CONTROLLER_ALIGN -
-                         reinterpret_cast<std::uintptr_t>(mem.get()) % PKS_CONTROLLER_ALIGN);
+  mem->reset(new unsigned char[size + PKS_CONTROLLER_ALIGN]);
+  void* p = mem->get() + (PKS_CONTROLLER_ALIGN -
+                          reinterpret_cast<std::uintptr_t>(mem->get()) % PKS_CONTROLLER_ALIGN);
   pks_controller_t* c = nullptr;
   if (pks_init(p, size, &cfg, &c) != PKS_OK) {
     std::fprintf(stderr, "pks-bench-core: pks_init failed for variant %s\n", pks_cpu_variant_name(v));
     std::exit(1);
   }
+  return c;
+}
+
+// The same measurement as throughput(), through the C ABI with a forced CPU variant: search
+// throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
+// or library lacks the variant.
+bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps) {
+  if (!pks_cpu_variant_supported(v)) return false;
+  std::unique_ptr<unsigned char[]> mem;
+  pks_controller_t* c = capi_make(PKS_PRESET_PREDIKCS_LONG, 2, v, &mem);
   {  // the goals of set_goals(), through the C ABI
     const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
     Mat3 down;
@@ -226,16 +235,8 @@ bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps) {
 // (as kct_decisions()); median in us. False when the variant is absent.
 bool capi_kct(pks_cpu_variant_t v, double* median_us) {
   if (!pks_cpu_variant_supported(v)) return false;
-  pks_config_t cfg;
-  if (pks_config_default(&cfg, PKS_PRESET_PREDIKCT, "fetch_gripper") != PKS_OK) std::exit(1);
-  cfg.seed = 4;
-  cfg.cpu_variant = v;
-  const size_t size = pks_controller_size(cfg.profile);
-  std::unique_ptr<unsigned char[]> mem(new unsigned char[size + PKS_CONTROLLER_ALIGN]);
-  void* p = mem.get() + (PKS_CONTROLLER_ALIGN -
-                         reinterpret_cast<std::uintptr_t>(mem.get()) % PKS_CONTROLLER_ALIGN);
-  pks_controller_t* c = nullptr;
-  if (pks_init(p, size, &cfg, &c) != PKS_OK) std::exit(1);
+  std::unique_ptr<unsigned char[]> mem;
+  pks_controller_t* c = capi_make(PKS_PRESET_PREDIKCT, 4, v, &mem);
   Vec q = start_pose();
   std::vector<double> d;
   for (int i = 0; i < 3000; ++i) {
