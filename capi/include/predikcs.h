@@ -157,9 +157,16 @@ enum pks_preset_code {
   PKS_PRESET_PREDIKCT = 3,          /* the paper's PrediKCT (line operator model) */
   PKS_PRESET_PREDIKCS_SHORT = 4,    /* paper 4.3: dt 1 s, h 0 s, tau 0.1 s, w 0.8 */
   PKS_PRESET_PREDIKCS_LONG = 5,     /* paper 4.3: dt 1 s, h 11 s, tau 3 s, w 0.5 */
-  PKS_PRESET_PREDIKCS_ON_ROBOT = 6  /* the authors' launch file: h 12 s, tau 3 s, k 7 */
+  PKS_PRESET_PREDIKCS_ON_ROBOT = 6, /* the authors' launch file: h 12 s, tau 3 s, k 7 */
+  /* Not the paper's: the local baselines a user would try (docs/c-api.md lists them). */
+  PKS_PRESET_MIN_NORM_SNS = 7,      /* min-norm with Saturation in the Null Space (sns = 1) */
+  PKS_PRESET_DAMPED_SNS = 8,        /* damped least squares with Saturation in the Null Space */
+  PKS_PRESET_SERVO_LIKE = 9         /* follows MoveIt Servo's published behaviour (not its
+                                       code): undamped pseudo-inverse, condition-number
+                                       slowdown 17 / halt 30, halt at a 0.1 rad joint-limit
+                                       margin, velocity limits by scaling, 0.1 s timeout */
 };
-#define PKS_PRESET_COUNT 7
+#define PKS_PRESET_COUNT 10
 
 typedef int32_t pks_clamp_t;
 enum pks_clamp_code {
@@ -193,6 +200,10 @@ enum pks_joint_type_code {
 #define PKS_FLAG_NULLSPACE_SCALED (1u << 8) /* the nullspace term was shortened (never the task
                                                part) so that the output fits every joint's
                                                velocity, position and acceleration box */
+#define PKS_FLAG_TWIST_SCALED (1u << 9)     /* the twist was executed scaled down, direction
+                                               kept, by out.task_scale < 1: no saturation set
+                                               of the executor (sns = 1) fitted it in the
+                                               boxes, or the servo-like rules slowed or halted */
 
 /* ---------------------------------------------------------------------------------------------
  * Compiled-in robots and profiles. */
@@ -319,6 +330,17 @@ typedef struct pks_config_t {
                                       part) to fit every joint's velocity, position and
                                       acceleration box (PKS_FLAG_NULLSPACE_SCALED); 0 = the
                                       original's joint-by-joint clamp of the sum */
+  int32_t sns;               /* 0/1, default 0 (1 in the *_SNS presets): Saturation in the Null
+                                Space (Flacco, De Luca, Khatib, T-RO 2015) for every algorithm:
+                                a joint that would leave its box (velocity limit, position limit
+                                within the period, acceleration limit around the last output) is
+                                held at its bound and the twist re-solved with the others; when
+                                no set fits, the twist is scaled down as little as possible,
+                                direction kept (PKS_FLAG_TWIST_SCALED, out.task_scale); the
+                                nullspace term goes on top in what is left. Replaces
+                                nullspace_within_limits' scaling; docs/algorithms.md */
+  int32_t sns_max_iterations; /* weighted solves at most, 1 .. 64; default 8 (2 are needed for
+                                 7 joints and a 6-D twist) */
   double plant_substep_s;    /* Euler substep of the rollout plant (PrediKCS, PrediKCT),
                                 [1e-5, predikcs.dt_s] */
   pks_clamp_t clamp;         /* PKS_CLAMP_* */
@@ -333,6 +355,14 @@ typedef struct pks_config_t {
    * the manipulability m is below m0 = damping_manip_threshold. */
   double damping_max;        /* [0, 10]; default 0.05 */
   double damping_manip_threshold; /* [0, 10]; default 0.01 */
+  /* MoveIt Servo's documented rules (0 = off; on in PKS_PRESET_SERVO_LIKE): the twist is scaled
+   * by 1 - (k - slowdown) / (halt - slowdown) while the condition number k of J is between the
+   * thresholds and the motion goes toward the singularity, and halted (0) at k >= halt toward
+   * it; the output is halted when a bounded joint within servo_limit_margin_rad of a limit
+   * would move toward it. */
+  double servo_cond_slowdown; /* 0 or [1, servo_cond_halt); Servo's lower threshold 17 */
+  double servo_cond_halt;     /* 0 (with slowdown 0) or (slowdown, 1e6]; Servo's 30 */
+  double servo_limit_margin_rad; /* [0, 10]; Servo's joint_limit_margin 0.1 */
 
   /* Baselines. */
   double damping;            /* lambda of PKS_ALGORITHM_DAMPED, [0, 10] */
@@ -398,6 +428,8 @@ typedef struct pks_output_t {
   double qdot_rad_s[PKS_MAX_DOF];   /* joint velocities to command; all 0 when status != PKS_OK */
   double q_target_rad[PKS_MAX_DOF]; /* nullspace target q* in use (PrediKCS), else q; 0 on error */
   double manipulability;            /* sqrt(det(J J^T)) at q; 0 on error */
+  double task_scale;                /* share of the twist executed, [0, 1]: 1 unless
+                                       PKS_FLAG_TWIST_SCALED; 0 on error */
   int64_t search_units;             /* units of search this call spent */
 } pks_output_t;
 

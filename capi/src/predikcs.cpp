@@ -28,7 +28,7 @@ static_assert(ProfileDesktop::kMaxGoals <= PKS_MAX_GOALS && ProfileMcu::kMaxGoal
 constexpr std::uint32_t kCoreFlags = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE |
                                      PKS_FLAG_ZERO_TWIST | PKS_FLAG_NO_TARGET |
                                      PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |
-                                     PKS_FLAG_NULLSPACE_SCALED;
+                                     PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED;
 
 // The header mirrors the core's enumerations and flags value for value.
 static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
@@ -37,7 +37,8 @@ static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
                   PKS_FLAG_NO_TARGET == pks::kFlagNoTarget &&
                   PKS_FLAG_OUTSIDE_LIMITS == pks::kFlagOutsideLimits &&
                   PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited &&
-                  PKS_FLAG_NULLSPACE_SCALED == pks::kFlagNullspaceScaled,
+                  PKS_FLAG_NULLSPACE_SCALED == pks::kFlagNullspaceScaled &&
+                  PKS_FLAG_TWIST_SCALED == pks::kFlagTwistScaled,
               "PKS_FLAG_* mirror pks::kFlag*");
 static_assert(PKS_ALGORITHM_MIN_NORM == static_cast<int>(pks::Algorithm::kMinNorm) &&
                   PKS_ALGORITHM_DAMPED == static_cast<int>(pks::Algorithm::kDamped) &&
@@ -54,7 +55,10 @@ static_assert(PKS_PRESET_MIN_NORM == static_cast<int>(pks::Preset::kMinNorm) &&
                   PKS_PRESET_PREDIKCS_SHORT == static_cast<int>(pks::Preset::kPrediKCSShort) &&
                   PKS_PRESET_PREDIKCS_LONG == static_cast<int>(pks::Preset::kPrediKCSLong) &&
                   PKS_PRESET_PREDIKCS_ON_ROBOT == static_cast<int>(pks::Preset::kPrediKCSOnRobot) &&
-                  PKS_PRESET_COUNT == 7,
+                  PKS_PRESET_MIN_NORM_SNS == static_cast<int>(pks::Preset::kMinNormSns) &&
+                  PKS_PRESET_DAMPED_SNS == static_cast<int>(pks::Preset::kDampedSns) &&
+                  PKS_PRESET_SERVO_LIKE == static_cast<int>(pks::Preset::kServoLike) &&
+                  PKS_PRESET_COUNT == pks::kPresetCount,
               "PKS_PRESET_* mirror pks::Preset");
 static_assert(PKS_JOINT_REVOLUTE == static_cast<int>(pks::JointType::kRevolute) &&
                   PKS_JOINT_CONTINUOUS == static_cast<int>(pks::JointType::kContinuous) &&
@@ -231,6 +235,11 @@ pks::Params to_params(const pks_config_t& c) {
   p.accel_limit = c.accel_limit_rad_s2;
   p.limit_output_accel = c.limit_output_accel != 0;
   p.nullspace_within_limits = c.nullspace_within_limits != 0;
+  p.sns = c.sns != 0;
+  p.sns_max_iterations = c.sns_max_iterations;
+  p.servo_cond_slowdown = c.servo_cond_slowdown;
+  p.servo_cond_halt = c.servo_cond_halt;
+  p.servo_limit_margin = c.servo_limit_margin_rad;
   p.clamp = c.clamp == PKS_CLAMP_SCALE ? pks::ClampMode::kScale : pks::ClampMode::kPerJoint;
   p.plant_substep_s = c.plant_substep_s;
   p.damping_max = c.damping_max;
@@ -273,6 +282,11 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->accel_limit_rad_s2 = p.accel_limit;
   c->limit_output_accel = p.limit_output_accel ? 1 : 0;
   c->nullspace_within_limits = p.nullspace_within_limits ? 1 : 0;
+  c->sns = p.sns ? 1 : 0;
+  c->sns_max_iterations = p.sns_max_iterations;
+  c->servo_cond_slowdown = p.servo_cond_slowdown;
+  c->servo_cond_halt = p.servo_cond_halt;
+  c->servo_limit_margin_rad = p.servo_limit_margin;
   c->clamp = p.clamp == pks::ClampMode::kScale ? PKS_CLAMP_SCALE : PKS_CLAMP_PER_JOINT;
   c->plant_substep_s = p.plant_substep_s;
   c->damping_max = p.damping_max;
@@ -331,7 +345,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
       (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
       (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
-      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1))
+      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
+      (c.sns != 0 && c.sns != 1))
     return PKS_ERR_BAD_ENUM;
 
   const Range r[] = {
@@ -344,6 +359,9 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.twist_ang_max_rad_s, 1e-6, 1e3},
       {c.damping_max, 0.0, 10.0},
       {c.damping_manip_threshold, 0.0, 10.0},
+      {c.servo_cond_slowdown, 0.0, 1e6},
+      {c.servo_cond_halt, 0.0, 1e6},
+      {c.servo_limit_margin_rad, 0.0, 10.0},
       {c.damping, 0.0, 10.0},
       {c.gradient_gain, 0.0, 100.0},
       {c.op.noise_frac, 0.0, 10.0},
@@ -363,7 +381,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 27 fields
+  for (const Range& x : r)  // bound: 30 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -375,8 +393,13 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 26 fields
+  for (const Range& x : r)  // bound: 30 fields
     if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
+  // Both servo thresholds or neither, slowdown in [1, halt).
+  if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||
+      (c.servo_cond_halt > 0.0 &&
+       !(c.servo_cond_slowdown >= 1.0 && c.servo_cond_slowdown < c.servo_cond_halt)))
+    return PKS_ERR_CONFIG_INVALID;
   if (!rewards_ok(c.predikcs.reward) || !rewards_ok(c.predikct.reward))
     return PKS_ERR_CONFIG_INVALID;
   // Plain validity of the integers; whether they fit the profile is checked below for the
@@ -384,7 +407,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
   if (c.predikcs.rollouts_per_arm < 1 || c.predikcs.rollouts_per_arm > 1024 ||
       c.predikcs.voo_tries < 1 || c.predikcs.voo_tries > 64 || c.predikct.depth < 1 ||
       c.predikct.depth > 64 || c.predikct.branch_q < 1 || c.predikct.branch_q > 64 ||
-      c.predikct.branch_u < 1 || c.predikct.branch_u > 64)
+      c.predikct.branch_u < 1 || c.predikct.branch_u > 64 || c.sns_max_iterations < 1 ||
+      c.sns_max_iterations > 64)
     return PKS_ERR_CONFIG_INVALID;
 
   for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -564,6 +588,7 @@ void zero_output(pks_output_t* out, std::int32_t dof, pks_status_t st) {
     out->q_target_rad[j] = 0.0;
   }
   out->manipulability = 0.0;
+  out->task_scale = 0.0;
   out->search_units = 0;
 }
 
@@ -644,6 +669,7 @@ pks_status_t step_impl(Instance<P>& x, const pks_input_t* in, const pks_budget_t
     c.last_out[j] = so.qdot(j);
   }
   out->manipulability = finite(so.manipulability) ? so.manipulability : 0.0;
+  out->task_scale = bad ? 0.0 : so.task_scale;
   out->search_units = so.search_units;
   c.diag.search_units += static_cast<std::uint64_t>(so.search_units);
   ++c.diag.steps;

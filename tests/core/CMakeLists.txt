@@ -26,3 +26,7 @@ pks_add_test(NAME test_no_malloc SOURCES test_no_malloc.cpp ../common/alloc_guar
 # The PrediKCS rollout lanes against the one-rollout-at-a-time search, bit for bit.
 pks_add_test(NAME test_lanes SOURCES test_lanes.cpp LIBS pks_core pks_robots TIMEOUT 900)
 pks_add_test(NAME test_predikct SOURCES test_predikct.cpp LIBS pks_core pks_robots TIMEOUT 900)
+# The constraint-aware executor (Saturation in the Null Space): the Task 1 trap, properties at
+# volume against an independent oracle (JacobiSVD + bisection), the presets that use it.
+pks_add_test(NAME test_executor SOURCES test_executor.cpp LIBS pks_core pks_robots
+             ARGS ${PKS_PROPERTY_CYCLES} TIMEOUT 900)

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "pks/executor.hpp"
 #include "pks/params.hpp"
 #include "pks/predikcs.hpp"
 #include "pks/predikct.hpp"
@@ -34,6 +35,7 @@ enum : std::uint32_t {
   kFlagAccelLimited = 1u << 6,   // the optional output acceleration limit acted
   // Bit 7 is the C ABI's PKS_FLAG_DEADLINE_OVERRUN (the C layer's own); the core never sets it.
   kFlagNullspaceScaled = 1u << 8,  // the nullspace term was shortened to stay within limits
+  kFlagTwistScaled = 1u << 9,      // the executor (or the servo-like rules) scaled the twist down
 };
 
 // A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
@@ -61,6 +63,7 @@ struct StepOutput {
   VecN<N> target;                    // nullspace target q* in use (PrediKCS), else q
   std::uint32_t flags = 0;
   double manipulability = 0.0;
+  double task_scale = 1.0;           // share of the twist executed (kFlagTwistScaled when < 1)
   std::int64_t search_units = 0;     // units spent by this call
 };
 
@@ -79,8 +82,9 @@ class Controller {
     const double nonneg[] = {p.damping_max, p.damping_manip_threshold, p.damping, p.h, p.tau,
                              p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
                              p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
-                             p.reward.limit_zone, p.tree_reward.limit_zone};
-    for (double x : nonneg)  // bound: 15
+                             p.reward.limit_zone, p.tree_reward.limit_zone, p.servo_cond_slowdown,
+                             p.servo_cond_halt, p.servo_limit_margin};
+    for (double x : nonneg)  // bound: 18
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double unit[] = {p.w, p.gamma, p.tree_gamma};
     for (double x : unit)  // bound: 3
@@ -96,7 +100,13 @@ class Controller {
     if (p.dt < 1e-3 || p.plant_substep_s < 1e-5 || p.accel_limit < 1e-3 ||
         p.tree_accel_limit < 1e-3 || p.h > 1e4 || p.tau > 1e4 || p.period_s > 1e3 ||
         p.tree_window_s > 1e3 || p.dt / p.plant_substep_s > 1e6 ||
-        p.tree_window_s / p.plant_substep_s > 1e6 || p.k > 1000000 || p.voo_tries > 64)
+        p.tree_window_s / p.plant_substep_s > 1e6 || p.k > 1000000 || p.voo_tries > 64 ||
+        p.sns_max_iterations < 1 || p.sns_max_iterations > 64)
+      return CoreStatus::kInvalidParameter;
+    // Servo-like rules: both thresholds or neither, slowdown below halt.
+    if ((p.servo_cond_slowdown > 0.0) != (p.servo_cond_halt > 0.0) ||
+        (p.servo_cond_halt > 0.0 && !(p.servo_cond_slowdown >= 1.0 &&
+                                      p.servo_cond_slowdown < p.servo_cond_halt)))
       return CoreStatus::kInvalidParameter;
     if (p.plant_substep_s > p.dt || static_cast<int>(p.algorithm) < 0 ||
         static_cast<int>(p.algorithm) > 4)
@@ -150,6 +160,7 @@ class Controller {
   void step(const StepInput<N>& in, const Budget& budget, StepOutput<N>* out) {
     out->flags = 0;
     out->search_units = 0;
+    out->task_scale = 1.0;
     if (in.gripper_event) op_.reset_belief();
     const bool stale = !(in.now_s - in.twist_time_s <= p_.stale_timeout_s);
     const bool zero = !(in.twist.squaredNorm() > 0.0);
@@ -178,10 +189,32 @@ class Controller {
       out->flags |= kFlagZeroTwist;  // no nullspace drift when the operator stops
       qdot.setZero();
     } else {
+      // The servo-like rules scale the twist before the law (Servo scales its command).
+      const double servo = servo_scale(in, ev);
+      StepInput<N> scaled;
+      const StepInput<N>* law_in = &in;
+      if (servo < 1.0) {
+        scaled = in;
+        scaled.twist *= servo;
+        law_in = &scaled;
+      }
       Vec task, null;
-      fast_path(in, ev, out, &task, &null);
-      const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
-      qdot = task + s * null;
+      fast_path(*law_in, ev, out, &task, &null);
+      if (p_.sns) {
+        execute(in.q, box, ev, law_in->twist, null, out, &qdot);
+      } else {
+        const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
+        qdot = task + s * null;
+      }
+      if (servo < 1.0) {
+        out->task_scale *= servo;
+        out->flags |= kFlagTwistScaled;
+      }
+      if (servo_limit_halt(in.q, qdot)) {
+        qdot.setZero();
+        out->task_scale = 0.0;
+        out->flags |= kFlagTwistScaled;
+      }
     }
     if (ev.lambda2 > 0.0) out->flags |= kFlagNearSingular;
     guard(box, &qdot, out);
@@ -270,6 +303,77 @@ class Controller {
     double lo[N], hi[N];
     bool outside[N];
   };
+
+  // The constraint-aware executor (pks/executor.hpp) on the law's twist and nullspace term: the
+  // boxes are the safety box intersected with the acceleration box around the last output (the
+  // safety box alone for a joint where that is empty, and for all when no scale fits them).
+  // The law's damping is the one its task part used (the cycle's, or the damped baseline's).
+  void execute(const Vec& q, const Boxes& box, const ChainEval<N>& ev, const Vec6& u,
+               const Vec& null, StepOutput<N>* out, Vec* qdot) {
+    (void)q;
+    double lo[N], hi[N];
+    const double dv = p_.accel_limit * p_.period_s;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      const double alo = last_qdot_(j) - dv, ahi = last_qdot_(j) + dv;
+      lo[j] = box.lo[j] > alo ? box.lo[j] : alo;
+      hi[j] = box.hi[j] < ahi ? box.hi[j] : ahi;
+      if (!(lo[j] <= hi[j])) {
+        lo[j] = box.lo[j];
+        hi[j] = box.hi[j];
+      }
+    }
+    ExecutorResult r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, lo, hi,
+                                      p_.sns_max_iterations, &exec_, qdot);
+    if (!r.feasible)  // the acceleration boxes exclude every scaled solution: safety alone
+      r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, box.lo, box.hi, p_.sns_max_iterations,
+                         &exec_, qdot);
+    if (!r.feasible) {  // cannot happen (the safety boxes contain 0), but stay safe
+      qdot->setZero();
+      r.scale = 0.0;
+    }
+    out->task_scale = r.scale;
+    if (r.scale < 1.0) out->flags |= kFlagTwistScaled;
+    if (r.null_scale < 1.0) out->flags |= kFlagNullspaceScaled;
+  }
+
+  // MoveIt Servo's documented singularity rule (servo_cond_* > 0): with the condition number
+  // kappa of J at q and kappa' one period ahead along the unscaled law's min-norm motion, the
+  // twist is scaled by 1 - (kappa - slowdown) / (halt - slowdown) when slowdown < kappa < halt
+  // and kappa' > kappa (moving toward the singularity), and to 0 at kappa >= halt when moving
+  // toward it. Moving away is not scaled. Cost: off, nothing; on, two condition numbers and one
+  // FK + J + factorization.
+  double servo_scale(const StepInput<N>& in, const ChainEval<N>& ev) {
+    if (!(p_.servo_cond_halt > 0.0)) return 1.0;
+    PseudoInverse<N>& P = exec_.P;
+    P.factor(ev.J, 0.0);
+    const double k0 = condition_number<N>(P);
+    if (!(k0 > p_.servo_cond_slowdown)) return 1.0;
+    // A 1 mrad step along the min-norm motion J^+ u (Servo probes a small step too).
+    Vec dir = ev.P.ok() ? ev.P.solve(in.twist) : Vec(Vec::Zero());
+    const double big = dir.cwiseAbs().maxCoeff();
+    if (!(big > 0.0) || !std::isfinite(big)) return k0 >= p_.servo_cond_halt ? 0.0 : 1.0;
+    const Vec ahead = in.q + (1e-3 / big) * dir;
+    Pose pose;
+    chain_.kinematics(ahead, &pose, &exec_.JW);
+    P.factor(exec_.JW, 0.0);
+    const double k1 = condition_number<N>(P);
+    if (!(k1 > k0)) return 1.0;  // leaving the singularity
+    if (k0 >= p_.servo_cond_halt) return 0.0;
+    return 1.0 - (k0 - p_.servo_cond_slowdown) / (p_.servo_cond_halt - p_.servo_cond_slowdown);
+  }
+
+  // MoveIt Servo's documented joint-limit rule (servo_limit_margin > 0): halt when a bounded
+  // joint within the margin of a limit would move toward it.
+  bool servo_limit_halt(const Vec& q, const Vec& qdot) const {
+    if (!(p_.servo_limit_margin > 0.0)) return false;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (!chain_.bounded(j)) continue;
+      if (q(j) > chain_.upper()[j] - p_.servo_limit_margin && qdot(j) > 0.0) return true;
+      if (q(j) < chain_.lower()[j] + p_.servo_limit_margin && qdot(j) < 0.0) return true;
+    }
+    return false;
+  }
+
 
   // Joint j's safety box: the velocity limit, and the position limit reached in one period
   // (outside the range, only motion back). Always contains 0.
@@ -367,6 +471,7 @@ class Controller {
   PrediKCT<Profile> kct_;
   Vec last_qdot_ = Vec::Zero();
   ChainEval<N> ev_;  // step()'s scratch: the cycle's pose, Jacobian and factorization
+  ExecutorScratch<N> exec_;  // the executor's and the servo rules' factorization
 };
 
 }  // namespace pks

@@ -85,6 +85,17 @@ class PseudoInverse {
   }
   bool ok() const { return ok_; }
   double damping2() const { return damping2_; }
+  // Smallest over largest pivot of the LDL^T (0 when not factored): a cheap rank test, the
+  // square of a lower bound on 1 / cond(J) up to a small factor. Cost 12 comparisons.
+  double pivot_ratio() const {
+    if (!ok_) return 0.0;
+    double lo = d_[0], hi = d_[0];
+    for (int c = 1; c < 6; ++c) {  // bound: 6
+      lo = d_[c] < lo ? d_[c] : lo;
+      hi = d_[c] > hi ? d_[c] : hi;
+    }
+    return lo / hi;
+  }
   const Jacobian<N>& jacobian() const { return J_; }
 
   // (J J^T + lambda^2 I)^-1 b by forward and back substitution. Cost 6^2 flops.
@@ -110,6 +121,16 @@ class PseudoInverse {
 
   // J^T (J J^T + lambda^2 I)^-1 u.
   VecN<N> solve(const Vec6& u) const { return J_.transpose() * solve6(u); }
+
+  // solve(u) with one step of iterative refinement, x + solve(u - J x): the normal equations
+  // square J's condition number, and one step gives back the digits lost (J x = u to ~1e-15
+  // relative where plain solve() leaves ~cond(J)^2 eps). Exact algebra as solve() when
+  // undamped; damped, a step toward the undamped solution, so used only with damping2 = 0.
+  // Cost 2 (6*N + 6^2) + 6*N.
+  VecN<N> solve_refined(const Vec6& u) const {
+    const VecN<N> x = solve(u);
+    return x + solve(u - J_ * x);
+  }
 
   // z - J^T (J J^T + lambda^2 I)^-1 J z. With damping2 = 0 this is the exact projection onto the
   // nullspace of J: J * result == 0 up to rounding.
@@ -152,6 +173,31 @@ class PseudoInverse {
   double damping2_ = 0.0;
   bool ok_ = false;
 };
+
+// Condition number sigma_max / sigma_min of the J held by P, from P's factorization of J J^T
+// (which must be undamped): power iteration on J J^T for sigma_max^2 and inverse iteration
+// (P's solves) for sigma_min^2, 32 steps each from the same fixed start, so deterministic.
+// +inf when P's factorization failed (a singular J). Accurate to well under 1% where the two
+// largest (smallest) singular values are not nearly equal, which is what thresholds need.
+// Cost: 32 (2*6*N + 6^2 + 12) flops and two square roots.
+template <int N>
+double condition_number(const PseudoInverse<N>& P) {
+  if (!P.ok()) return HUGE_VAL;
+  const Jacobian<N>& J = P.jacobian();
+  Vec6 x = Vec6::Constant(1.0 / std::sqrt(6.0)), y = x;
+  double top = 0.0, bottom = 0.0;
+  for (int i = 0; i < 32; ++i) {  // bound: 32 iterations
+    const Vec6 ax = J * (J.transpose() * x);
+    top = ax.norm();
+    x = top > 0.0 ? Vec6(ax / top) : x;
+    const Vec6 ay = P.solve6(y);
+    bottom = ay.norm();
+    y = bottom > 0.0 ? Vec6(ay / bottom) : y;
+  }
+  // top -> sigma_max^2; bottom -> 1 / sigma_min^2.
+  if (!(top > 0.0) || !(bottom > 0.0) || !std::isfinite(bottom)) return HUGE_VAL;
+  return std::sqrt(top * bottom);
+}
 
 // Yoshikawa manipulability sqrt(det(J J^T)); 0 when J J^T is not positive definite. Cost as
 // PseudoInverse::factor.

@@ -88,6 +88,19 @@ struct Params {
   // velocity, position and acceleration boxes (see Controller::nullspace_scale). Off reproduces
   // the authors' behaviour: the sum is clamped joint by joint.
   bool nullspace_within_limits = true;
+  // Constraint-aware execution (pks/executor.hpp): Saturation in the Null Space within each
+  // joint's velocity, position and acceleration box, the twist scaled (direction kept) only
+  // when no saturation set fits it. Replaces the nullspace scaling and makes the guards'
+  // clamps no-ops. Off in the paper's presets (their output stays the paper's clamp).
+  bool sns = false;
+  int sns_max_iterations = 8;  // factorizations at most (the executor needs N - 5 = 2 for N = 7)
+  // MoveIt Servo's documented singularity and joint-limit handling (off when 0): the output is
+  // scaled by 1 - (kappa - slowdown) / (halt - slowdown) while the condition number kappa of J
+  // is between the thresholds and the motion goes toward the singularity, zero above halt; and
+  // zero when a bounded joint within servo_limit_margin of a limit would move toward it.
+  double servo_cond_slowdown = 0.0;  // lower_singularity_threshold (Servo: 17)
+  double servo_cond_halt = 0.0;      // hard_stop_singularity_threshold (Servo: 30)
+  double servo_limit_margin = 0.0;   // joint_limit_margin, rad (Servo: 0.1)
 
   // Nullspace law (eqs. 9-10) ---------------------------------------------------------------
   double alpha = 0.2;
@@ -126,6 +139,9 @@ struct Params {
 };
 
 // Presets ---------------------------------------------------------------------------------------
+// Damping threshold m0 of min-norm-sns, chosen by measurement (docs/study.md, "The executor").
+constexpr double kSnsDampingManipThreshold = 0.01;
+
 enum class Preset : int {
   kMinNorm = 0,
   kDamped = 1,
@@ -134,7 +150,12 @@ enum class Preset : int {
   kPrediKCSShort = 4,   // paper section 4.3: dt 1.0, h 0.0, tau 0.1, w 0.8
   kPrediKCSLong = 5,    // paper section 4.3: dt 1.0, h 11.0, tau 3.0, w 0.5
   kPrediKCSOnRobot = 6, // authors' launch parameters: h 12, tau 3, w 0.5, k 7, alpha 0.2
+  // Not the paper's: the baselines a user would try (docs/algorithms.md, "The executor").
+  kMinNormSns = 7,      // min-norm with Saturation in the Null Space
+  kDampedSns = 8,       // damped least squares with Saturation in the Null Space
+  kServoLike = 9,       // MoveIt Servo's documented behaviour (not its code)
 };
+constexpr int kPresetCount = 10;
 
 inline Params preset_params(Preset p) {
   Params out;
@@ -158,6 +179,27 @@ inline Params preset_params(Preset p) {
       out.algorithm = Algorithm::kPrediKCS;
       out.dt = 1.0; out.h = 12.0; out.tau = 3.0; out.w = 0.5; out.k = 7; out.alpha = 0.2;
       out.op_min_speed = 0.1;
+      break;
+    case Preset::kMinNormSns:
+      out.algorithm = Algorithm::kMinNorm;
+      out.sns = true;
+      out.damping_manip_threshold = kSnsDampingManipThreshold;
+      break;
+    case Preset::kDampedSns:
+      out.algorithm = Algorithm::kDamped;
+      out.sns = true;
+      break;
+    case Preset::kServoLike:
+      // Servo: SVD pseudo-inverse (undamped; equal to J^T (J J^T)^-1 wherever it is defined),
+      // velocity limits by scaling the whole vector, condition-number thresholds 17 / 30,
+      // joint_limit_margin 0.1 rad, incoming_command_timeout 0.1 s.
+      out.algorithm = Algorithm::kMinNorm;
+      out.damping_max = 0.0;
+      out.clamp = ClampMode::kScale;
+      out.servo_cond_slowdown = 17.0;
+      out.servo_cond_halt = 30.0;
+      out.servo_limit_margin = 0.1;
+      out.stale_timeout_s = 0.1;
       break;
   }
   return out;

@@ -25,6 +25,9 @@ pks_preset_t preset_of(const std::string& kind) {
   if (kind == "predikcs-short") return PKS_PRESET_PREDIKCS_SHORT;
   if (kind == "predikcs-long") return PKS_PRESET_PREDIKCS_LONG;
   if (kind == "predikcs-on-robot") return PKS_PRESET_PREDIKCS_ON_ROBOT;
+  if (kind == "min-norm-sns") return PKS_PRESET_MIN_NORM_SNS;
+  if (kind == "damped-sns") return PKS_PRESET_DAMPED_SNS;
+  if (kind == "servo-like") return PKS_PRESET_SERVO_LIKE;
   throw std::runtime_error("not a core controller kind: '" + kind + "'");
 }
 
@@ -76,6 +79,11 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "nullspace_within_limits") c->nullspace_within_limits = v != 0.0 ? 1 : 0;
     else if (k == "accel_limit") c->accel_limit_rad_s2 = v;
     else if (k == "limit_output_accel") c->limit_output_accel = v != 0.0 ? 1 : 0;
+    else if (k == "sns") c->sns = v != 0.0 ? 1 : 0;
+    else if (k == "sns_max_iterations") c->sns_max_iterations = i32();
+    else if (k == "servo_cond_slowdown") c->servo_cond_slowdown = v;
+    else if (k == "servo_cond_halt") c->servo_cond_halt = v;
+    else if (k == "servo_limit_margin") c->servo_limit_margin_rad = v;
     else if (k == "seed_offset") {
       if (!(v >= 0.0 && v <= 1e15) || v != std::floor(v))
         throw std::runtime_error("controller '" + s.label + "': seed_offset must be an integer in [0, 1e15]");

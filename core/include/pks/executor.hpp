@@ -1,0 +1,318 @@
+// The constraint-aware executor: Saturation in the Null Space (SNS) of Flacco, De Luca and
+// Khatib ("Control of Redundant Robots Under Hard Joint Constraints: Saturation in the Null
+// Space", IEEE T-RO 31(3), 2015, Algorithm 1 "SNS for a single task"; first in "Motion Control
+// of Redundant Robots under Joint Constraints: Saturation in the Null Space", ICRA 2012).
+//
+// Given the cycle's Jacobian J, the law's damping lambda^2, the operator's twist u, the law's
+// nullspace joint velocity z (eq. 10's (I - J^+ J) z, PrediKCT's candidate minus its task part,
+// gradient projection's k (I - J^+ J) grad m; zero for min-norm and damped least squares) and
+// one box [lo_j, hi_j] per joint, it returns a joint velocity
+//
+//   qdot = qdot_N + (J W)^+ (s u - J qdot_N) + c (W z - (J W)^+ J W z)        (T-RO eq. 29 form)
+//
+// where W is the 0/1 diagonal of the joints still free, qdot_N holds the saturated joints at
+// the bound they hit (zero on free joints), s in [0, 1] is the task scale (the twist's direction
+// is kept: J qdot = s u exactly when lambda = 0) and c in [0, 1] the share of the nullspace term
+// kept. (J W)^+ = W J^T (J W J^T + lambda^2 I)^-1: the cycle's PseudoInverse factored on J with
+// the saturated joints' columns zeroed (one definition of the solver: kinematics.hpp).
+//
+// Algorithm (each iteration one factorization, three solves):
+//   1. W = I, qdot_N = 0. With the current W: a = (J W)^+ u, b0 = qdot_N - (J W)^+ J qdot_N,
+//      pz = W z - (J W)^+ J W z, so qdot(s, c) = b0 + s a + c pz.
+//   2. If b0 + a + pz is inside every box: done (s = 1, c = 1).
+//   3. Else note the largest task scale s_W with which b0 + s a fits the boxes (the "task
+//      scaling factor" of T-RO Algorithm 1, over free joints; its interval form accepts boxes
+//      that need not contain 0, such as the acceleration box); keep the best (s_W, W, qdot_N).
+//   4. Saturate the most critical joint (the one whose box the law leaves first as s grows, or,
+//      with the nullspace term, the worst violation): W_jj = 0, qdot_N_j = the bound crossed.
+//   5. Repeat from 1 while at least 6 joints are free (J W has full row rank only then) and
+//      fewer than max_iterations factorizations were made.
+//   6. No iteration fitted the full law: take the best W found, its largest task scale s*, and
+//      the largest c in [0, 1] that keeps b0 + s* a + c pz inside the boxes (the nullspace term
+//      on top of the task, in what is left).
+// For one degree of redundancy (N = 7, a 6-dimensional task) without damping, the set of
+// solutions of J qdot = s u is the plane s a0 + t n (a0 = J^+ u, n spanning the nullspace), and
+// the maximal scale lies on a line where one joint sits at a bound; Algorithm 1 visits only the
+// lines of its greedy choices, so when s* < 1 a last pass (refine_one_redundancy) checks every
+// joint's bound line in closed form (O(N^2), no factorization): what T-RO 2015's optimal SNS
+// obtains with its Lagrange multipliers, here by enumeration.
+//
+// Bounds: at most min(max_iterations, N - 5) factorizations (N - 5 = 2 for N = 7: with one
+// joint saturated six remain, with two the task loses rank), plus N nullspace projections
+// for the refinement's nullspace vector; each loop below states its own bound.
+// No allocation, no exception; the scratch lives in the caller's state (its size is most of a
+// kilobyte: the stack budget of docs/embedded.md).
+#pragma once
+
+#include <cmath>
+
+#include "pks/kinematics.hpp"
+
+namespace pks {
+
+// A saturation set whose J W J^T has pivots below this fraction of the largest is treated as
+// rank-deficient (cond(J W) beyond ~1e4: the solves' residual would exceed ~1e-9 of the twist).
+constexpr double kRankPivotRatio = 1e-8;
+// rad/s (m/s): how far past a box the law may be and still count as inside (then clamped).
+constexpr double kBoxTolerance = 1e-12;
+
+struct ExecutorResult {
+  double scale = 1.0;       // s, the share of the twist executed (direction kept)
+  double null_scale = 1.0;  // c, the share of the nullspace term kept
+  int saturated = 0;        // joints held at a bound in the output
+  int factorizations = 0;   // weighted solves made (cost)
+  bool feasible = true;     // false: no scale s >= 0 fits the boxes (the caller falls back)
+};
+
+template <int N>
+struct ExecutorScratch {
+  PseudoInverse<N> P;  // factored on J W
+  Jacobian<N> JW;
+};
+
+namespace executor_detail {
+
+// The interval of s in [0, 1] for which b + s a lies in [lo, hi]; returns false when empty.
+inline bool scale_interval(double b, double a, double lo, double hi, double* smin, double* smax) {
+  double s0 = 0.0, s1 = 1.0;
+  if (a > 0.0) {
+    const double up = (hi - b) / a, dn = (lo - b) / a;
+    if (up < s1) s1 = up;
+    if (dn > s0) s0 = dn;
+  } else if (a < 0.0) {
+    const double up = (lo - b) / a, dn = (hi - b) / a;
+    if (up < s1) s1 = up;
+    if (dn > s0) s0 = dn;
+  } else if (!(b >= lo && b <= hi)) {
+    s1 = -1.0;  // never inside
+  }
+  *smin = s0;
+  *smax = s1;
+  return s0 <= s1;
+}
+
+// The largest c in [0, 1] with base + c d inside [lo, hi] for every joint where d != 0 (base is
+// inside already).
+template <int N>
+double largest_share(const VecN<N>& base, const VecN<N>& d, const double* lo, const double* hi) {
+  double c = 1.0;
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    double r = 1.0;
+    if (d(j) > 0.0) r = (hi[j] - base(j)) / d(j);
+    else if (d(j) < 0.0) r = (lo[j] - base(j)) / d(j);
+    if (r < c) c = r;
+  }
+  return c > 0.0 ? c : 0.0;
+}
+
+}  // namespace executor_detail
+
+// Largest s in [0, 1] with some t such that lo <= s a0 + t n <= hi (the exact maximal scale for
+// one degree of redundancy), given a0 = J^+ u and a nullspace vector n; writes s a0 + t n.
+// Closed form over the 2N lines "joint k at a bound" (each line: one unknown eliminated, then an
+// interval in s over the other joints) and the line t = 0. Returns -1 when nothing fits.
+// Cost: (2N + 1) x N interval tests, no factorization.
+template <int N>
+double refine_one_redundancy(const VecN<N>& a0, const VecN<N>& n, const double* lo,
+                             const double* hi, VecN<N>* best_qdot) {
+  double best = -1.0;
+  for (int line = 0; line <= 2 * N; ++line) {  // bound: 2N + 1 lines
+    // qdot(s) = p + s d on this line.
+    VecN<N> p, d;
+    if (line == 2 * N) {
+      p.setZero();
+      d = a0;
+    } else {
+      const int k = line / 2;
+      const double bound = (line % 2) ? hi[k] : lo[k];
+      if (!(std::fabs(n(k)) > 1e-9 * n.cwiseAbs().maxCoeff())) continue;
+      // s a0_k + t n_k = bound  ->  t = (bound - s a0_k) / n_k
+      p = (bound / n(k)) * n;
+      d = a0 - (a0(k) / n(k)) * n;
+      p(k) = bound;
+      d(k) = 0.0;
+    }
+    double s0 = 0.0, s1 = 1.0;
+    bool ok = true;
+    for (int j = 0; j < N && ok; ++j) {  // bound: N joints
+      double a = 0.0, b = -1.0;
+      ok = executor_detail::scale_interval(p(j), d(j), lo[j], hi[j], &a, &b);
+      if (a > s0) s0 = a;
+      if (b < s1) s1 = b;
+      ok = ok && s0 <= s1;
+    }
+    if (ok && s1 > best) {
+      best = s1;
+      *best_qdot = p + s1 * d;
+    }
+  }
+  return best;
+}
+
+// The executor (see the top of this file). J, u, z, lo, hi as above; damping2 the law's lambda^2
+// (the cycle's Nakamura-Hanafusa damping, or the damped baseline's lambda^2); max_iterations
+// >= 1. Writes qdot, always inside the boxes when the result is feasible (clamped there against
+// rounding); when infeasible (boxes that exclude every scaled solution, possible only if some
+// box excludes 0), qdot is the best attempt and the caller decides. refine = false leaves out
+// the closed-form last pass (Algorithm 1 alone; the tests measure what the pass adds).
+template <int N>
+ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
+                           const VecN<N>& z, const double* lo_box, const double* hi_box,
+                           int max_iterations, ExecutorScratch<N>* scratch, VecN<N>* qdot,
+                           bool refine = true) {
+  using executor_detail::scale_interval;
+  ExecutorResult res;
+  // The boxes widened by kBoxTolerance: a joint held at a bound whose law velocity is a
+  // rounding error past it (1e-17 rad/s) must not force the task scale to 0. The output is
+  // clamped to the exact boxes at the end, which moves it by at most the tolerance.
+  double lo[N], hi[N];
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    lo[j] = lo_box[j] - kBoxTolerance;
+    hi[j] = hi_box[j] + kBoxTolerance;
+  }
+  PseudoInverse<N>& P = scratch->P;
+  Jacobian<N>& JW = scratch->JW;
+  const bool has_null = !z.isZero(0.0);
+
+  bool free_[N];
+  VecN<N> qN = VecN<N>::Zero();
+  VecN<N> Wz = z;
+  for (int j = 0; j < N; ++j) free_[j] = true;  // bound: N joints
+  int nfree = N;
+  JW = J;
+
+  // The best task-only solution found: b0 + s a, with its nullspace term pz.
+  double best_s = -1.0;
+  int best_sat = 0;
+  VecN<N> best_a = VecN<N>::Zero(), best_b = VecN<N>::Zero(), best_pz = VecN<N>::Zero();
+  VecN<N> a0 = VecN<N>::Zero(), n0 = VecN<N>::Zero();  // W = I: J^+ u and a nullspace vector
+  bool have_n0 = false;
+
+  const int iters = max_iterations < N - 5 ? max_iterations : N - 5;
+  for (int it = 0; it < iters; ++it) {  // bound: min(max_iterations, N - 5), 2 for N = 7
+    // J W lost rank (or nearly: the solves would lose the digits J qdot = s u needs): keep the
+    // best found, as T-RO Algorithm 1 does at rank(J W) < m.
+    if (!P.factor(JW, damping2) || (it > 0 && P.pivot_ratio() < kRankPivotRatio)) break;
+    ++res.factorizations;
+    // Undamped, the solves are refined once (J qdot = s u to ~1e-15, not cond^2 eps).
+    const bool exact = damping2 == 0.0;
+    const VecN<N> a = exact ? P.solve_refined(u) : P.solve(u);
+    const VecN<N> b0 = qN - (exact ? P.solve_refined(J * qN) : P.solve(J * qN));
+    VecN<N> pz = VecN<N>::Zero();
+    if (has_null) {
+      pz = P.project_nullspace(Wz);
+      if (exact) pz -= P.solve(JW * pz);
+    }
+    if (it == 0) a0 = a;
+    // The full law at s = 1, c = 1, and the task alone at its largest scale.
+    int worst = -1;
+    double worst_key = 2.0;
+    double s_task = 1.0, smin_task = 0.0;
+    bool task_ok = true;
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      if (!free_[j]) continue;
+      double lo_s, hi_s;
+      if (scale_interval(b0(j), a(j), lo[j], hi[j], &lo_s, &hi_s)) {
+        if (hi_s < s_task) s_task = hi_s;
+        if (lo_s > smin_task) smin_task = lo_s;
+      } else {
+        task_ok = false;
+        hi_s = -1.0;
+      }
+      const double v = b0(j) + a(j) + pz(j);
+      if (v > hi[j] || v < lo[j]) {
+        // Most critical: without the nullspace term, the joint whose box the task leaves
+        // first as s grows; with it, the largest violation relative to the box.
+        double key = hi_s;
+        if (has_null) {
+          const double width = hi[j] - lo[j] > 1e-12 ? hi[j] - lo[j] : 1e-12;
+          key = -(v > hi[j] ? v - hi[j] : lo[j] - v) / width;
+        }
+        if (key < worst_key) {
+          worst_key = key;
+          worst = j;
+        }
+      }
+    }
+    task_ok = task_ok && smin_task <= s_task;
+    if (task_ok && s_task > best_s) {
+      best_s = s_task;
+      best_a = a;
+      best_b = b0;
+      best_pz = pz;
+      best_sat = N - nfree;
+    }
+    if (worst < 0) {  // the full law fits: s = 1, c = 1
+      *qdot = b0 + a + pz;
+      res.scale = 1.0;
+      res.null_scale = 1.0;
+      res.saturated = N - nfree;
+      for (int j = 0; j < N; ++j)  // bound: N joints (tolerance and rounding only)
+        (*qdot)(j) = (*qdot)(j) > hi_box[j] ? hi_box[j]
+                                            : ((*qdot)(j) < lo_box[j] ? lo_box[j] : (*qdot)(j));
+      return res;
+    }
+    if (it == 0 && refine && !has_null && damping2 == 0.0 && N == 7) {
+      // A nullspace vector of J (W = I) for the last pass, made only when a joint saturates:
+      // the largest projection of a unit vector (each is n_k n / |n|^2).
+      double bestn = 0.0;
+      for (int k = 0; k < N; ++k) {  // bound: N
+        const VecN<N> v = P.project_nullspace(VecN<N>::Unit(k));
+        const double nn = v.squaredNorm();
+        if (nn > bestn) {
+          bestn = nn;
+          n0 = v;
+        }
+      }
+      have_n0 = bestn > 1e-12;
+    }
+    const double v = b0(worst) + a(worst) + pz(worst);
+    qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];
+    free_[worst] = false;
+    Wz(worst) = 0.0;
+    JW.col(worst).setZero();
+    if (--nfree < 6) break;  // J W has rank < 6 from here: scale the task instead
+  }
+
+  VecN<N> out = VecN<N>::Zero();
+  double s = best_s;
+  double c = 0.0;
+  if (best_s >= 0.0) {
+    out = best_b + best_s * best_a;
+    res.saturated = best_sat;
+  }
+  // One degree of redundancy, undamped: the exact maximal scale (Algorithm 1's greedy choice
+  // can miss it). Only used when it is strictly better.
+  if (refine && best_s < 1.0 && have_n0 && !has_null) {
+    VecN<N> q_ref;
+    const double s_ref = refine_one_redundancy<N>(a0, n0, lo, hi, &q_ref);
+    if (s_ref > best_s + 1e-12) {
+      s = s_ref;
+      out = q_ref;
+      best_pz.setZero();
+      int sat = 0;
+      for (int j = 0; j < N; ++j)  // bound: N joints
+        if (out(j) >= hi_box[j] || out(j) <= lo_box[j]) ++sat;
+      res.saturated = sat;
+    }
+  }
+  if (s < 0.0) {
+    res.feasible = false;
+    res.scale = 0.0;
+    res.null_scale = 0.0;
+    *qdot = out;
+    return res;
+  }
+  if (has_null) {
+    c = executor_detail::largest_share<N>(out, best_pz, lo, hi);
+    out += c * best_pz;
+  }
+  for (int j = 0; j < N; ++j)  // bound: N joints (tolerance and rounding only)
+    out(j) = out(j) > hi_box[j] ? hi_box[j] : (out(j) < lo_box[j] ? lo_box[j] : out(j));
+  *qdot = out;
+  res.scale = s;
+  res.null_scale = has_null ? c : 1.0;
+  return res;
+}
+
+}  // namespace pks
