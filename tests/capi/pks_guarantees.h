@@ -23,7 +23,7 @@ typedef struct pks_checker_t {
 #define PKS_KNOWN_FLAGS                                                                 \
   (PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE | PKS_FLAG_ZERO_TWIST | \
    PKS_FLAG_NO_TARGET | PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |              \
-   PKS_FLAG_DEADLINE_OVERRUN | PKS_FLAG_NULLSPACE_SCALED)
+   PKS_FLAG_DEADLINE_OVERRUN | PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED)
 
 /* Returns 0 on success (the controller's robot info could be read). */
 static inline int pks_checker_begin(pks_checker_t* k, const pks_controller_t* ctl,
@@ -57,6 +57,7 @@ static inline const char* pks_checker_step(pks_checker_t* k, const pks_input_t* 
     }
     if (out->flags != 0) return "error output: flags set";
     if (out->manipulability != 0.0) return "error output: manipulability not zero";
+    if (out->task_scale != 0.0) return "error output: task scale not zero";
     if (out->search_units != 0) return "error output: search units";
     if (st != PKS_ERR_REENTRANT) memset(k->last_qdot, 0, sizeof(k->last_qdot));
     return NULL;
@@ -66,6 +67,9 @@ static inline const char* pks_checker_step(pks_checker_t* k, const pks_input_t* 
   if (out->dof != k->info.dof) return "dof";
   if (!(out->manipulability >= 0.0) || !isfinite(out->manipulability)) return "manipulability";
   if (out->search_units < 0) return "negative search units";
+  if (!(out->task_scale >= 0.0 && out->task_scale <= 1.0)) return "task scale outside [0, 1]";
+  if ((out->task_scale < 1.0) != ((out->flags & PKS_FLAG_TWIST_SCALED) != 0))
+    return "task scale and PKS_FLAG_TWIST_SCALED disagree";
   for (j = 0; j < k->info.dof; ++j) {
     const double v = out->qdot_rad_s[j];
     const double vmax = k->info.limits[j].velocity_max;

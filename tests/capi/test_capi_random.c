@@ -86,7 +86,7 @@ static void run_random(void** s) {
     const int preset = pks_rng_int(&r, PKS_PRESET_COUNT);
     const char* robot = pks_robot_name(pks_rng_int(&r, pks_robot_count()));
     const long len = 50 + pks_rng_int(&r, 250);
-    const int is_kcs = preset >= PKS_PRESET_PREDIKCS_SHORT;
+    const int is_kcs = preset >= PKS_PRESET_PREDIKCS_SHORT && preset <= PKS_PRESET_PREDIKCS_ON_ROBOT;
     double q[PKS_MAX_DOF], now, silent_since = -1.0;
     int stepped = 0, silence = 0, j;
     long cyc, episode_errors = 0;
@@ -99,6 +99,7 @@ static void run_random(void** s) {
     if (preset == PKS_PRESET_PREDIKCT && profile == PKS_PROFILE_MCU) cfg.predikct.depth = 3;
     cfg.limit_output_accel = pks_rng_uniform(&r) < 0.3;
     cfg.clamp = pks_rng_uniform(&r) < 0.3 ? PKS_CLAMP_SCALE : PKS_CLAMP_PER_JOINT;
+    if (pks_rng_uniform(&r) < 0.3) cfg.sns = 1; /* the executor with every algorithm */
     cfg.stale_timeout_s = pks_rng_range(&r, 0.05, 1.0);
     cfg.period_s = pks_rng_uniform(&r) < 0.5 ? 0.1 : pks_rng_range(&r, 0.005, 0.1);
     cfg.accel_limit_rad_s2 = pks_rng_range(&r, 0.5, 10.0);
@@ -287,14 +288,15 @@ static void run_random(void** s) {
   printf("test_capi_random: %d episodes, %ld cycles, %ld rejected calls\n", episode, total, errors);
   printf(
       "  flags: saturated %ld, near-singular %ld, stale %ld, zero %ld, no-target %ld, "
-      "outside %ld, accel %ld, overrun %ld, nullspace-scaled %ld\n",
+      "outside %ld, accel %ld, overrun %ld, nullspace-scaled %ld, twist-scaled %ld\n",
       flagged[0], flagged[1], flagged[2], flagged[3], flagged[4], flagged[5], flagged[6],
-      flagged[7], flagged[8]);
+      flagged[7], flagged[8], flagged[9]);
   /* The run must have exercised the states it checks: saturation, singularity, staleness, zero
    * twist, outside a limit, output acceleration limit. */
   for (i = 0; i < 7; ++i)
     if (i != 4) assert_true(flagged[i] > 0);
   assert_true(flagged[8] > 0); /* nullspace scaling */
+  assert_true(flagged[9] > 0); /* the executor's task scaling */
   pks_block_free(&blocks[0]);
   pks_block_free(&blocks[1]);
 }

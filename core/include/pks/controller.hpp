@@ -306,7 +306,8 @@ class Controller {
 
   // The constraint-aware executor (pks/executor.hpp) on the law's twist and nullspace term: the
   // boxes are the safety box intersected with the acceleration box around the last output (the
-  // safety box alone for a joint where that is empty, and for all when no scale fits them).
+  // safety box alone for a joint where that is empty; each widened to reach 0 when no scale
+  // fits them).
   // The law's damping is the one its task part used (the cycle's, or the damped baseline's).
   void execute(const Vec& q, const Boxes& box, const ChainEval<N>& ev, const Vec6& u,
                const Vec& null, StepOutput<N>* out, Vec* qdot) {
@@ -324,9 +325,21 @@ class Controller {
     }
     ExecutorResult r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, lo, hi,
                                       p_.sns_max_iterations, &exec_, qdot);
-    if (!r.feasible)  // the acceleration boxes exclude every scaled solution: safety alone
-      r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, box.lo, box.hi, p_.sns_max_iterations,
-                         &exec_, qdot);
+    if (!r.feasible) {
+      // The acceleration boxes exclude every scaled solution (the arm moves too fast to follow
+      // the twist at any scale, or to stop, within one period): each box is widened to reach
+      // 0, so that a joint may brake harder than the limit (the drive's own limit then acts)
+      // and the twist is scaled down as little as that allows. These boxes contain 0: always
+      // feasible.
+      for (int j = 0; j < N; ++j) {  // bound: N joints
+        lo[j] = lo[j] < 0.0 ? lo[j] : 0.0;
+        hi[j] = hi[j] > 0.0 ? hi[j] : 0.0;
+        lo[j] = lo[j] > box.lo[j] ? lo[j] : box.lo[j];
+        hi[j] = hi[j] < box.hi[j] ? hi[j] : box.hi[j];
+      }
+      r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, lo, hi, p_.sns_max_iterations, &exec_,
+                         qdot);
+    }
     if (!r.feasible) {  // cannot happen (the safety boxes contain 0), but stay safe
       qdot->setZero();
       r.scale = 0.0;

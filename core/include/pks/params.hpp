@@ -140,7 +140,7 @@ struct Params {
 
 // Presets ---------------------------------------------------------------------------------------
 // Damping threshold m0 of min-norm-sns, chosen by measurement (docs/study.md, "The executor").
-constexpr double kSnsDampingManipThreshold = 0.01;
+constexpr double kSnsDampingManipThreshold = 0.03;
 
 enum class Preset : int {
   kMinNorm = 0,
