@@ -128,9 +128,11 @@ static void test_task1_trap(void** s) {
   (void)s;
   const RobotModel* m = fetch();
   Vec q;
-  q << 0.0, -0.742, 1.0, 2.185, 1.0, 0.127, 0.0;  // cube_above's arm, rolled
+  q << 0.0, -0.742, 0.6, 2.185, 0.3, 0.127, 0.0;  // cube_above's arm, rolled
   q(3) = m->upper[3];
   const Jacobian<N> J = jacobian_at(q);
+  // Above min-norm-sns's damping band (so its solves are exact: J qdot = s u to rounding).
+  assert_true(manipulability<N>(J) > preset_params(Preset::kMinNormSns).damping_manip_threshold);
   const Oracle o = oracle_of(J, Vec6::Zero());
   assert_true(o.ok);
   // (a) u = n_3 J e_3, made by the six as -(n - n_3 e_3) with the elbow still, scaled so that
