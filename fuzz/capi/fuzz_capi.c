@@ -374,6 +374,9 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   m.cfg.seed = fz_u64(s);
   m.cfg.limit_output_accel = (head >> 3) & 1;
   m.cfg.clamp = (head >> 4) & 1;
+  /* The executor with any algorithm (its inputs: boxes at and past limits, zero and large
+   * twists, near-singular q come from the op stream below). */
+  if ((fz_u8(s) & 3) == 0) m.cfg.sns = 1;
   m.cfg.stale_timeout_s = 0.05 + 0.01 * (fz_u8(s) % 100);
   m.cfg.period_s = (head & 0x20) ? 0.01 + 0.001 * (fz_u8(s) % 90) : 0.1;
   m.cfg.accel_limit_rad_s2 = 0.5 + 0.1 * (fz_u8(s) % 100);

@@ -68,6 +68,9 @@ static const dfield_t kDoubles[] = {
     DF(predikct.gamma, 0.0, 1.0),
     DF(predikct.accel_limit_rad_s2, 1e-3, 1e4),
     RF(predikct.reward),
+    DF(servo_cond_slowdown, 0.0, 1e6),
+    DF(servo_cond_halt, 0.0, 1e6),
+    DF(servo_limit_margin_rad, 0.0, 10.0),
 };
 typedef struct ifield_t {
   size_t off;
@@ -80,6 +83,8 @@ static const ifield_t kInts[] = {
     IF(algorithm, 0, 4),
     IF(limit_output_accel, 0, 1),
     IF(nullspace_within_limits, 0, 1),
+    IF(sns, 0, 1),
+    IF(sns_max_iterations, 1, 64),
     IF(clamp, 0, 1),
     IF(op.model, 0, 1),
     IF(predikcs.rollouts_per_arm, 1, 17),

@@ -331,6 +331,61 @@ static void test_init_errors(void** s) {
   assert_int_equal(init_with(m_none), PKS_OK);
 }
 
+/* The executor's and the servo rules' fields (every one validated with its own status), and
+ * the presets: the paper's keep them off, the new ones turn them on. */
+static void m_sns2(pks_config_t* c) { c->sns = 2; }
+static void m_sns_iter0(pks_config_t* c) { c->sns_max_iterations = 0; }
+static void m_sns_iter65(pks_config_t* c) { c->sns_max_iterations = 65; }
+static void m_servo_nan(pks_config_t* c) { c->servo_cond_halt = NAN; }
+static void m_servo_margin_inf(pks_config_t* c) { c->servo_limit_margin_rad = INFINITY; }
+static void m_servo_one(pks_config_t* c) { c->servo_cond_halt = 30.0; }
+static void m_servo_order(pks_config_t* c) {
+  c->servo_cond_slowdown = 30.0;
+  c->servo_cond_halt = 17.0;
+}
+static void m_servo_low(pks_config_t* c) {
+  c->servo_cond_slowdown = 0.5;
+  c->servo_cond_halt = 30.0;
+}
+static void m_servo_margin(pks_config_t* c) { c->servo_limit_margin_rad = 10.5; }
+static void m_sns_on(pks_config_t* c) {
+  c->sns = 1;
+  c->sns_max_iterations = 1;
+  c->servo_cond_slowdown = 17.0;
+  c->servo_cond_halt = 30.0;
+  c->servo_limit_margin_rad = 0.1;
+}
+
+static void test_executor_config(void** s) {
+  pks_config_t cfg;
+  int p;
+  (void)s;
+  assert_int_equal(init_with(m_sns2), PKS_ERR_BAD_ENUM);
+  assert_int_equal(init_with(m_sns_iter0), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_sns_iter65), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_servo_nan), PKS_ERR_NOT_FINITE);
+  assert_int_equal(init_with(m_servo_margin_inf), PKS_ERR_NOT_FINITE);
+  assert_int_equal(init_with(m_servo_one), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_servo_order), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_servo_low), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_servo_margin), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_sns_on), PKS_OK);
+  for (p = 0; p < PKS_PRESET_COUNT; ++p) {
+    assert_int_equal(pks_config_default(&cfg, p, "fetch_gripper"), PKS_OK);
+    assert_int_equal(cfg.sns, p == PKS_PRESET_MIN_NORM_SNS || p == PKS_PRESET_DAMPED_SNS);
+    assert_int_equal(cfg.sns_max_iterations, 8);
+    assert_true((cfg.servo_cond_halt > 0.0) == (p == PKS_PRESET_SERVO_LIKE));
+    assert_true((cfg.servo_limit_margin_rad > 0.0) == (p == PKS_PRESET_SERVO_LIKE));
+  }
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_SERVO_LIKE, "fetch_gripper"), PKS_OK);
+  assert_true(cfg.servo_cond_slowdown == 17.0 && cfg.servo_cond_halt == 30.0);
+  assert_true(cfg.stale_timeout_s == 0.1 && cfg.clamp == PKS_CLAMP_SCALE && cfg.damping_max == 0.0);
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_MIN_NORM_SNS, "fetch_gripper"), PKS_OK);
+  assert_int_equal(cfg.algorithm, PKS_ALGORITHM_MIN_NORM);
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_DAMPED_SNS, "fetch_gripper"), PKS_OK);
+  assert_int_equal(cfg.algorithm, PKS_ALGORITHM_DAMPED);
+}
+
 static void test_failed_init_invalidates(void** s) {
   pks_config_t cfg;
   pks_controller_t* c = make(PKS_PRESET_MIN_NORM, &cfg);
@@ -1165,6 +1220,7 @@ int main(void) {
       cmocka_unit_test(test_robots_by_name),
       cmocka_unit_test(test_config_default_errors),
       cmocka_unit_test(test_init_errors),
+      cmocka_unit_test(test_executor_config),
       cmocka_unit_test(test_failed_init_invalidates),
       cmocka_unit_test(test_every_preset_and_profile),
       cmocka_unit_test(test_not_initialised),

@@ -20,9 +20,12 @@ static void test_guard_detects_allocation(void** s) {
   assert_int_equal(pks_alloc_guard_disarm(), 2);
 }
 
-static void run_without_allocating(Preset preset, int cycles) {
-  auto c = make(preset, 42);  // the test allocates the state; the library must not
-  assert_non_null(c.get());
+static void run_without_allocating(Preset preset, int cycles, bool sns = false) {
+  pks::Params p = pks::preset_params(preset);
+  p.seed = 42;
+  p.sns = p.sns || sns;  // the executor with every algorithm
+  std::unique_ptr<Ctl> c(new Ctl());  // the test allocates the state; the library must not
+  assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
   set_test_goals(c.get());
   Gen g(42);
   Vec q;
@@ -43,7 +46,7 @@ static void run_without_allocating(Preset preset, int cycles) {
     q += 0.1 * out.qdot;
   }
   const size_t n = pks_alloc_guard_disarm();
-  std::printf("preset %d: %d cycles, %zu allocations\n", static_cast<int>(preset), cycles, n);
+  std::printf("preset %d%s: %d cycles, %zu allocations\n", static_cast<int>(preset), sns ? " (sns)" : "", cycles, n);
   assert_int_equal(n, 0);
 }
 
@@ -51,8 +54,10 @@ static void test_no_allocation(void** s) {
   (void)s;
   const Preset all[] = {Preset::kMinNorm, Preset::kDamped, Preset::kGradientProjection,
                         Preset::kPrediKCT, Preset::kPrediKCSShort, Preset::kPrediKCSLong,
-                        Preset::kPrediKCSOnRobot};
+                        Preset::kPrediKCSOnRobot, Preset::kMinNormSns, Preset::kDampedSns,
+                        Preset::kServoLike};
   for (Preset p : all) run_without_allocating(p, p == Preset::kPrediKCT ? 500 : 3000);
+  for (Preset p : all) run_without_allocating(p, p == Preset::kPrediKCT ? 200 : 1000, true);
 }
 
 int main(void) {

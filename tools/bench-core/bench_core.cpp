@@ -78,9 +78,10 @@ void set_goals(C* c) {
 }
 
 template <class P = Profile>
-std::unique_ptr<Controller<P>> make(Preset preset, std::uint64_t seed) {
+std::unique_ptr<Controller<P>> make(Preset preset, std::uint64_t seed, bool sns = false) {
   Params p = preset_params(preset);
   p.seed = seed;
+  p.sns = p.sns || sns;
   std::unique_ptr<Controller<P>> c(new Controller<P>());
   if (c->init(p, &robots::fetch_gripper::kModel) != CoreStatus::kOk) {
     std::fprintf(stderr, "pks-bench-core: init failed\n");
@@ -208,6 +209,54 @@ int main(int argc, char** argv) {
     j.add("fastpath_window_arms", c->predikcs().alive_arms());
     std::printf("fast path: median %.0f ns, p99.9 %.0f ns (%d arms in the window)\n",
                 percentile(lat, 0.5), percentile(lat, 0.999), c->predikcs().alive_arms());
+  }
+
+  // 1b. The fast path with the executor (Saturation in the Null Space, sns on): the same
+  // populated long-horizon window; then the executor's worst case, min-norm-sns with every
+  // velocity limit narrowed to 0.05 rad/s and a full-stick twist at the trap pose of
+  // tests/core/test_executor (elbow at its limit), where several joints saturate and the
+  // twist is scaled (the closed-form last pass included).
+  for (int worst = 0; worst < 2; ++worst) {
+    auto c = worst ? make(Preset::kMinNormSns, 1) : make(Preset::kPrediKCSLong, 1, true);
+    Vec q = start_pose();
+    if (worst) {
+      q << 0.0, -0.742, 0.6, 2.251, 0.3, 0.127, 0.0;
+      for (int k = 0; k < N; ++k)
+        (void)c->narrow_limits(k, c->chain().lower()[k], c->chain().upper()[k], 0.05);
+    }
+    StepOutput<N> o;
+    Budget warm;
+    warm.steps = worst ? 0 : 20000;
+    StepInput<N> in0 = input(q, 0.1);
+    if (worst) in0.twist << -0.075, 0.05, 0.0, 0.0, 0.2, 0.0;
+    c->step(in0, warm, &o);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n01;
+    std::vector<double> lat;
+    const int calls = 200000;
+    lat.reserve(calls);
+    Budget none;
+    double t = 0.1;
+    long scaled = 0;
+    for (int i = 0; i < calls; ++i) {
+      Vec qi = q;
+      for (int k = 0; k < N; ++k) qi(k) += 1e-3 * n01(rng);
+      if (worst) qi(3) = std::min(qi(3), 2.251);
+      t += 1e-6;
+      StepInput<N> in = input(qi, t);
+      in.twist = in0.twist;
+      c->set_last_output(o.qdot);
+      const std::int64_t a = now_ns();
+      c->step(in, none, &o);
+      const std::int64_t b = now_ns();
+      lat.push_back(static_cast<double>(b - a));
+      scaled += (o.flags & kFlagTwistScaled) ? 1 : 0;
+    }
+    const char* name = worst ? "fastpath_sns_worst" : "fastpath_sns";
+    j.add(std::string(name) + "_median_ns", percentile(lat, 0.5));
+    j.add(std::string(name) + "_p999_ns", percentile(lat, 0.999));
+    std::printf("%s: median %.0f ns, p99.9 %.0f ns (twist scaled in %ld of %d calls)\n", name,
+                percentile(lat, 0.5), percentile(lat, 0.999), scaled, calls);
   }
 
   // 2. Search throughput (k = 7, 15 steps per rollout) and the cost of one unit.

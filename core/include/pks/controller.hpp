@@ -201,7 +201,7 @@ class Controller {
       Vec task, null;
       fast_path(*law_in, ev, out, &task, &null);
       if (p_.sns) {
-        execute(in.q, box, ev, law_in->twist, null, out, &qdot);
+        execute(box, ev, law_in->twist, task, null, out, &qdot);
       } else {
         const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
         qdot = task + s * null;
@@ -309,9 +309,8 @@ class Controller {
   // safety box alone for a joint where that is empty; each widened to reach 0 when no scale
   // fits them).
   // The law's damping is the one its task part used (the cycle's, or the damped baseline's).
-  void execute(const Vec& q, const Boxes& box, const ChainEval<N>& ev, const Vec6& u,
+  void execute(const Boxes& box, const ChainEval<N>& ev, const Vec6& u, const Vec& task,
                const Vec& null, StepOutput<N>* out, Vec* qdot) {
-    (void)q;
     double lo[N], hi[N];
     const double dv = p_.accel_limit * p_.period_s;
     for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -323,8 +322,8 @@ class Controller {
         hi[j] = box.hi[j];
       }
     }
-    ExecutorResult r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, lo, hi,
-                                      p_.sns_max_iterations, &exec_, qdot);
+    ExecutorResult r =
+        sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
     if (!r.feasible) {
       // The acceleration boxes exclude every scaled solution (the arm moves too fast to follow
       // the twist at any scale, or to stop, within one period): each box is widened to reach
@@ -337,8 +336,7 @@ class Controller {
         lo[j] = lo[j] > box.lo[j] ? lo[j] : box.lo[j];
         hi[j] = hi[j] < box.hi[j] ? hi[j] : box.hi[j];
       }
-      r = sns_execute<N>(ev.J, ev.P.damping2(), u, null, lo, hi, p_.sns_max_iterations, &exec_,
-                         qdot);
+      r = sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
     }
     if (!r.feasible) {  // cannot happen (the safety boxes contain 0), but stay safe
       qdot->setZero();

@@ -149,19 +149,24 @@ double refine_one_redundancy(const VecN<N>& a0, const VecN<N>& n, const double* 
   return best;
 }
 
-// The executor (see the top of this file). J, u, z, lo, hi as above; damping2 the law's lambda^2
-// (the cycle's Nakamura-Hanafusa damping, or the damped baseline's lambda^2); max_iterations
-// >= 1. Writes qdot, always inside the boxes when the result is feasible (clamped there against
-// rounding); when infeasible (boxes that exclude every scaled solution, possible only if some
-// box excludes 0), qdot is the best attempt and the caller decides. refine = false leaves out
-// the closed-form last pass (Algorithm 1 alone; the tests measure what the pass adds).
+// The executor (see the top of this file). P0 is the cycle's factorization of J J^T + lambda^2 I
+// (the law's own: lambda^2 the cycle's Nakamura-Hanafusa damping, or the damped baseline's),
+// task = P0.solve(u) the law's task part and z its nullspace term (in the nullspace of J: the
+// first iteration, W = I, reuses all three, so an output that needs no saturation is the law's
+// own, bit for bit, and costs no factorization); max_iterations >= 1. Writes qdot, always
+// inside the boxes when the result is feasible (clamped there against rounding); when
+// infeasible (boxes that exclude every scaled solution, possible only if some box excludes 0),
+// qdot is the best attempt and the caller decides. refine = false leaves out the closed-form
+// last pass (Algorithm 1 alone; the tests measure what the pass adds).
 template <int N>
-ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
+ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN<N>& task,
                            const VecN<N>& z, const double* lo_box, const double* hi_box,
                            int max_iterations, ExecutorScratch<N>* scratch, VecN<N>* qdot,
                            bool refine = true) {
   using executor_detail::scale_interval;
   ExecutorResult res;
+  const Jacobian<N>& J = P0.jacobian();
+  const double damping2 = P0.damping2();
   // The boxes widened by kBoxTolerance: a joint held at a bound whose law velocity is a
   // rounding error past it (1e-17 rad/s) must not force the task scale to 0. The output is
   // clamped to the exact boxes at the end, which moves it by at most the tolerance.
@@ -179,31 +184,38 @@ ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
   VecN<N> Wz = z;
   for (int j = 0; j < N; ++j) free_[j] = true;  // bound: N joints
   int nfree = N;
-  JW = J;
 
   // The best task-only solution found: b0 + s a, with its nullspace term pz.
   double best_s = -1.0;
   int best_sat = 0;
-  VecN<N> best_a = VecN<N>::Zero(), best_b = VecN<N>::Zero(), best_pz = VecN<N>::Zero();
-  VecN<N> a0 = VecN<N>::Zero(), n0 = VecN<N>::Zero();  // W = I: J^+ u and a nullspace vector
+  VecN<N> best_a = VecN<N>::Zero(), best_b = best_a, best_pz = best_a;
+  VecN<N> n0 = best_a;  // a nullspace vector of J (W = I)
   bool have_n0 = false;
+  // Undamped, the solves of a saturated set are refined once (J qdot = s u to ~1e-15, not
+  // cond^2 eps).
+  const bool exact = damping2 == 0.0;
 
   const int iters = max_iterations < N - 5 ? max_iterations : N - 5;
+  VecN<N> a, b0, pz;
   for (int it = 0; it < iters; ++it) {  // bound: min(max_iterations, N - 5), 2 for N = 7
-    // J W lost rank (or nearly: the solves would lose the digits J qdot = s u needs): keep the
-    // best found, as T-RO Algorithm 1 does at rank(J W) < m.
-    if (!P.factor(JW, damping2) || (it > 0 && P.pivot_ratio() < kRankPivotRatio)) break;
-    ++res.factorizations;
-    // Undamped, the solves are refined once (J qdot = s u to ~1e-15, not cond^2 eps).
-    const bool exact = damping2 == 0.0;
-    const VecN<N> a = exact ? P.solve_refined(u) : P.solve(u);
-    const VecN<N> b0 = qN - (exact ? P.solve_refined(J * qN) : P.solve(J * qN));
-    VecN<N> pz = VecN<N>::Zero();
-    if (has_null) {
-      pz = P.project_nullspace(Wz);
-      if (exact) pz -= P.solve(JW * pz);
+    if (it == 0) {
+      a = task;  // W = I: the law's own parts
+      b0.setZero();
+      pz = z;
+    } else {
+      // J W lost rank (or nearly: the solves would lose the digits J qdot = s u needs): keep
+      // the best found, as T-RO Algorithm 1 does at rank(J W) < m.
+      if (!P.factor(JW, damping2) || P.pivot_ratio() < kRankPivotRatio) break;
+      ++res.factorizations;
+      a = exact ? P.solve_refined(u) : P.solve(u);
+      const Vec6 JqN = J * qN;
+      b0 = qN - (exact ? P.solve_refined(JqN) : P.solve(JqN));
+      pz.setZero();
+      if (has_null) {
+        pz = P.project_nullspace(Wz);
+        if (exact) pz -= P.solve(JW * pz);
+      }
     }
-    if (it == 0) a0 = a;
     // The full law at s = 1, c = 1, and the task alone at its largest scale.
     int worst = -1;
     double worst_key = 2.0;
@@ -252,24 +264,22 @@ ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
                                             : ((*qdot)(j) < lo_box[j] ? lo_box[j] : (*qdot)(j));
       return res;
     }
-    if (it == 0 && refine && !has_null && damping2 == 0.0 && N == 7) {
+    if (it == 0 && refine && !has_null && exact && N == 7) {
       // A nullspace vector of J (W = I) for the last pass, made only when a joint saturates:
-      // the largest projection of a unit vector (each is n_k n / |n|^2).
-      double bestn = 0.0;
-      for (int k = 0; k < N; ++k) {  // bound: N
-        const VecN<N> v = P.project_nullspace(VecN<N>::Unit(k));
-        const double nn = v.squaredNorm();
-        if (nn > bestn) {
-          bestn = nn;
-          n0 = v;
-        }
+      // the projection of a unit vector, n_k n / |n|^2, first of the critical joint's (which
+      // moves in the nullspace, or saturating it would not help), then of the others until one
+      // is not small.
+      for (int k = 0; k < N && !have_n0; ++k) {  // bound: N
+        const int e = k == 0 ? worst : (k <= worst ? k - 1 : k);
+        n0 = P0.project_nullspace(VecN<N>::Unit(e));
+        have_n0 = n0.squaredNorm() > 1e-6;
       }
-      have_n0 = bestn > 1e-12;
     }
     const double v = b0(worst) + a(worst) + pz(worst);
     qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];
     free_[worst] = false;
     Wz(worst) = 0.0;
+    if (it == 0) JW = J;
     JW.col(worst).setZero();
     if (--nfree < 6) break;  // J W has rank < 6 from here: scale the task instead
   }
@@ -285,6 +295,8 @@ ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
   // can miss it). Only used when it is strictly better.
   if (refine && best_s < 1.0 && have_n0 && !has_null) {
     VecN<N> q_ref;
+    // a0 = J^+ u: the law's task part, refined once (as the saturated sets' solves are).
+    const VecN<N> a0 = task + P0.solve(u - J * task);
     const double s_ref = refine_one_redundancy<N>(a0, n0, lo, hi, &q_ref);
     if (s_ref > best_s + 1e-12) {
       s = s_ref;
@@ -313,6 +325,19 @@ ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
   res.scale = s;
   res.null_scale = has_null ? c : 1.0;
   return res;
+}
+
+// The same from J alone (tests, and callers without a factorization at hand): factors
+// J J^T + damping2 I and solves for the task part on the stack. z must be in the nullspace of J
+// (e.g. a PseudoInverse's project_nullspace). Cost: one more factorization and solve.
+template <int N>
+ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
+                           const VecN<N>& z, const double* lo, const double* hi,
+                           int max_iterations, ExecutorScratch<N>* scratch, VecN<N>* qdot,
+                           bool refine = true) {
+  PseudoInverse<N> P0;
+  P0.factor(J, damping2);
+  return sns_execute<N>(P0, u, P0.solve(u), z, lo, hi, max_iterations, scratch, qdot, refine);
 }
 
 }  // namespace pks
