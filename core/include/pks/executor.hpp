@@ -53,6 +53,9 @@ namespace pks {
 // A saturation set whose J W J^T has pivots below this fraction of the largest is treated as
 // rank-deficient (cond(J W) beyond ~1e4: the solves' residual would exceed ~1e-9 of the twist).
 constexpr double kRankPivotRatio = 1e-8;
+// Below this pivot ratio a saturated set's solves are refined once (above it, the normal
+// equations keep J qdot = s u to ~1e-12 of the twist without).
+constexpr double kRefinePivotRatio = 1e-2;
 // rad/s (m/s): how far past a box the law may be and still count as inside (then clamped).
 constexpr double kBoxTolerance = 1e-12;
 
@@ -191,8 +194,6 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
   VecN<N> best_a = VecN<N>::Zero(), best_b = best_a, best_pz = best_a;
   VecN<N> n0 = best_a;  // a nullspace vector of J (W = I)
   bool have_n0 = false;
-  // Undamped, the solves of a saturated set are refined once (J qdot = s u to ~1e-15, not
-  // cond^2 eps).
   const bool exact = damping2 == 0.0;
 
   const int iters = max_iterations < N - 5 ? max_iterations : N - 5;
@@ -207,13 +208,18 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
       // the best found, as T-RO Algorithm 1 does at rank(J W) < m.
       if (!P.factor(JW, damping2) || P.pivot_ratio() < kRankPivotRatio) break;
       ++res.factorizations;
-      a = exact ? P.solve_refined(u) : P.solve(u);
+      // Undamped and ill-conditioned (pivots below kRefinePivotRatio of the largest), each
+      // solve is refined once: J qdot = s u to ~1e-15 relative, not cond(J W)^2 eps. Refining
+      // only the output would not do: the joint that limits s sits at its bound, and the
+      // output's correction would be clamped away there.
+      const bool fine = exact && P.pivot_ratio() < kRefinePivotRatio;
+      a = fine ? P.solve_refined(u) : P.solve(u);
       const Vec6 JqN = J * qN;
-      b0 = qN - (exact ? P.solve_refined(JqN) : P.solve(JqN));
+      b0 = qN - (fine ? P.solve_refined(JqN) : P.solve(JqN));
       pz.setZero();
       if (has_null) {
         pz = P.project_nullspace(Wz);
-        if (exact) pz -= P.solve(JW * pz);
+        if (fine) pz -= P.solve(JW * pz);
       }
     }
     // The full law at s = 1, c = 1, and the task alone at its largest scale.
@@ -267,13 +273,15 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     if (it == 0 && refine && !has_null && exact && N == 7) {
       // A nullspace vector of J (W = I) for the last pass, made only when a joint saturates:
       // the projection of a unit vector, n_k n / |n|^2, first of the critical joint's (which
-      // moves in the nullspace, or saturating it would not help), then of the others until one
-      // is not small.
+      // moves in the nullspace, or saturating it would not help), then of the others until
+      // |n_k| >= 0.3 |n| (some k has |n_k| >= |n| / sqrt(7)); projected once more, so that
+      // J n = 0 to rounding even where J J^T is ill-conditioned (t n may be large).
       for (int k = 0; k < N && !have_n0; ++k) {  // bound: N
         const int e = k == 0 ? worst : (k <= worst ? k - 1 : k);
         n0 = P0.project_nullspace(VecN<N>::Unit(e));
-        have_n0 = n0.squaredNorm() > 1e-6;
+        have_n0 = n0.squaredNorm() > 0.09;
       }
+      if (have_n0) n0 = P0.project_nullspace(n0);
     }
     const double v = b0(worst) + a(worst) + pz(worst);
     qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];
