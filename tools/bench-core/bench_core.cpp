@@ -253,8 +253,8 @@ int main(int argc, char** argv) {
       scaled += (o.flags & kFlagTwistScaled) ? 1 : 0;
     }
     const char* name = worst ? "fastpath_sns_worst" : "fastpath_sns";
-    j.add(std::string(name) + "_median_ns", percentile(lat, 0.5));
-    j.add(std::string(name) + "_p999_ns", percentile(lat, 0.999));
+    j.add((std::string(name) + "_median_ns").c_str(), percentile(lat, 0.5));
+    j.add((std::string(name) + "_p999_ns").c_str(), percentile(lat, 0.999));
     std::printf("%s: median %.0f ns, p99.9 %.0f ns (twist scaled in %ld of %d calls)\n", name,
                 percentile(lat, 0.5), percentile(lat, 0.999), scaled, calls);
   }
