@@ -389,7 +389,16 @@ static void controller_run(Preset preset, long cycles, std::uint64_t seed, int b
       Vec want;
       const ExecutorResult er = sns_execute<N>(ev.J, ev.P.damping2(), in.twist, Vec::Zero(), lo,
                                                hi, prm.sns_max_iterations, &sc, &want);
-      if (er.feasible) {
+      // The controller skips these boxes when no scale of the law's own J^+ u fits them.
+      const Vec a0 = ev.P.solve(in.twist);
+      double s0 = 0.0, s1 = 1.0;
+      for (int j = 0; j < N; ++j) {
+        const double l = lo[j] - 1e-12, h = hi[j] + 1e-12;
+        if (a0(j) > 0.0) s0 = std::max(s0, l / a0(j)), s1 = std::min(s1, h / a0(j));
+        else if (a0(j) < 0.0) s0 = std::max(s0, h / a0(j)), s1 = std::min(s1, l / a0(j));
+        else if (!(0.0 >= l && 0.0 <= h)) s1 = -1.0;
+      }
+      if (er.feasible && s0 <= s1) {
         ++accel_held;
         assert_true(want == out.qdot);  // bit for bit
         for (int j = 0; j < N; ++j) assert_true(out.qdot(j) >= lo[j] && out.qdot(j) <= hi[j]);

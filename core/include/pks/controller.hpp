@@ -322,8 +322,22 @@ class Controller {
         hi[j] = box.hi[j];
       }
     }
-    ExecutorResult r =
-        sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
+    // No scale of the law's own task part fits the acceleration boxes (the arm moves too fast to
+    // follow the twist at any scale, or to stop, within one period): go to the widened boxes
+    // below at once, rather than after a run that saturates joints in boxes it cannot meet.
+    // O(N).
+    double s0 = 0.0, s1 = 1.0;
+    for (int j = 0; j < N && s0 <= s1; ++j) {  // bound: N joints
+      double a = 0.0, b = -1.0;
+      (void)executor_detail::scale_interval(0.0, task(j), lo[j] - kBoxTolerance,
+                                            hi[j] + kBoxTolerance, &a, &b);
+      s0 = a > s0 ? a : s0;
+      s1 = b < s1 ? b : s1;
+    }
+    ExecutorResult r;
+    r.feasible = false;
+    if (s0 <= s1)
+      r = sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
     if (!r.feasible) {
       // The acceleration boxes exclude every scaled solution (the arm moves too fast to follow
       // the twist at any scale, or to stop, within one period): each box is widened to reach
