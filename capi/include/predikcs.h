@@ -459,8 +459,11 @@ typedef struct pks_budget_t {
  * zero as its last output: the next cycle's stale ramp and acceleration limit start from it
  * (the search memory is kept). Two exceptions change nothing: a NULL out (nothing to command)
  * and PKS_ERR_REENTRANT (the outer call's output is what gets commanded).
- * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards;
- * PrediKCT: one tree of at most (Q U)^depth nodes) plus O(A) window alignment plus at most
+ * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards; with
+ * sns = 1 at most min(sns_max_iterations, N - 5) more factorizations and a few solves per run,
+ * at most two runs, when joints saturate; with the servo rules one more FK + Jacobian and
+ * factorization and two condition-number iterations of 32 steps; PrediKCT: one tree of at
+ * most (Q U)^depth nodes) plus O(A) window alignment plus at most
  * budget->max_units units, each bounded. The deadline is checked before every unit, keeping
  * free the time of the largest unit seen recently (diagnostics.unit_reserve_ns), so a call that
  * still returns after its deadline (a unit larger than any seen, a slow fast path, a clock
