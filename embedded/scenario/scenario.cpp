@@ -203,7 +203,6 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
   fails += check(h, st == PKS_OK, "pks_config_default", st);
   cfg.profile = PKS_PROFILE_MCU;
   cfg.seed = kSeed;
-  cfg.sns = 1;  // the constraint-aware executor (Saturation in the Null Space): its worst case
   pks_controller_t* ctl = nullptr;
   {
     Bracket b(h, Call::kInit);
