@@ -25,9 +25,36 @@ SOURCES = [
 ]
 
 
+# What -march=native gives on these CPUs with a compiler that predates the name (GCC 12 has no
+# znver4: on a Zen 4 it detects znver3 plus the AVX-512 family), so that the matrix still
+# compiles what such a user's build compiles.
+FALLBACK = {
+    "znver4": ["-march=znver3", "-mavx512f", "-mavx512cd", "-mavx512bw", "-mavx512dq",
+               "-mavx512vl", "-mavx512ifma", "-mavx512vbmi", "-mavx512vbmi2", "-mavx512vnni",
+               "-mavx512bitalg", "-mavx512vpopcntdq", "-mavx512bf16", "-mgfni", "-mvaes",
+               "-mvpclmulqdq"],
+}
+
+
+def march_flags(compiler, march):
+    """-march=MARCH, or its FALLBACK where the compiler does not know the name."""
+    r = subprocess.run([compiler, "-march=" + march, "-x", "c++", "-E", "-", "-o", os.devnull],
+                       input="", stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode == 0:
+        return ["-march=" + march]
+    if march in FALLBACK:
+        print("note %s has no -march=%s: %s" % (compiler, march, " ".join(FALLBACK[march])))
+        return FALLBACK[march]
+    raise SystemExit("march_matrix: %s does not know -march=%s" % (compiler, march))
+
+
 def flags_for(entries, src_dir, rel):
     path = os.path.join(src_dir, rel)
     for e in entries:
+        # The build's own translation unit, not a CPU variant's copy of it (capi/CMakeLists.txt).
+        text = e.get("command", " ".join(e.get("arguments", [])))
+        if "PKS_VARIANT_ID" in text:
+            continue
         if os.path.realpath(e["file"]) == os.path.realpath(path):
             if "arguments" in e:
                 args = list(e["arguments"])
@@ -48,6 +75,7 @@ def main(argv):
     is_clang = "clang" in os.path.basename(compiler)
     failed = []
     for march in marches:
+        mflags = march_flags(compiler, march)
         for rel in SOURCES:
             cwd, args = flags_for(entries, src_dir, rel)
             out = []
@@ -62,7 +90,7 @@ def main(argv):
                 if a.startswith("-march=") or a in ("-c",):
                     continue
                 out.append(a)
-            cmd = [compiler] + out + ["-march=" + march, "-Werror", "-c", "-o", os.devnull]
+            cmd = [compiler] + out + mflags + ["-Werror", "-c", "-o", os.devnull]
             if is_clang:
                 cmd.append("-Wno-c99-extensions")  # as CMakeLists.txt gives clang (Eigen's Half.h)
             t0 = time.time()
