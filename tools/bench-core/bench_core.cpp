@@ -296,45 +296,15 @@ int main(int argc, char** argv) {
   const std::string out = argv[1];
   Json j;
 
-  // 1. Fast path: a populated window (long horizon), then step() with a zero search budget.
-  if (!search_only) {
-    auto c = make(Preset::kPrediKCSLong, 1);
-    Vec q = start_pose();
-    StepOutput<N> o;
-    Budget warm;
-    warm.steps = 20000;
-    c->step(input(q, 0.1), warm, &o);
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> n01;
-    std::vector<double> lat;
-    const int calls = 200000;
-    lat.reserve(calls);
-    Budget none;
-    double t = 0.1;
-    for (int i = 0; i < calls; ++i) {
-      Vec qi = q;
-      for (int k = 0; k < N; ++k) qi(k) += 1e-3 * n01(rng);
-      t += 1e-6;  // keeps the window (tau = 3 s) from expiring during the run
-      const StepInput<N> in = input(qi, t);
-      const std::int64_t a = now_ns();
-      c->step(in, none, &o);
-      const std::int64_t b = now_ns();
-      lat.push_back(static_cast<double>(b - a));
-    }
-    j.add("fastpath_median_ns", percentile(lat, 0.5));
-    j.add("fastpath_p999_ns", percentile(lat, 0.999));
-    j.add("fastpath_window_arms", c->predikcs().alive_arms());
-    std::printf("fast path: median %.0f ns, p99.9 %.0f ns (%d arms in the window)\n",
-                percentile(lat, 0.5), percentile(lat, 0.999), c->predikcs().alive_arms());
-  }
-
-  // 1b. The fast path with the executor (Saturation in the Null Space, sns on): the same
-  // populated long-horizon window; then the executor's worst case, min-norm-sns with every
-  // velocity limit narrowed to 0.05 rad/s and a full-stick twist at the trap pose of
-  // tests/core/test_executor (elbow at its limit), where several joints saturate and the
-  // twist is scaled (the closed-form last pass included).
-  for (int worst = 0; worst < 2 && !search_only; ++worst) {
-    auto c = worst ? make(Preset::kMinNormSns, 1) : make(Preset::kPrediKCSLong, 1, true);
+  // 1. The fast path: step() with a zero search budget, 200,000 calls with jittered q, in three
+  // cases. (a) fastpath: a populated long-horizon window (the paper's clamp); (b) fastpath_sns:
+  // the same with the executor (Saturation in the Null Space, sns on); (c) fastpath_sns_worst:
+  // the executor's worst case, min-norm-sns with every velocity limit narrowed to 0.05 rad/s
+  // and a full-stick twist at the trap pose of tests/core/test_executor (elbow at its limit),
+  // where several joints saturate and the twist is scaled (the closed-form last pass included).
+  for (int mode = 0; mode < 3 && !search_only; ++mode) {
+    const bool worst = mode == 2;
+    auto c = worst ? make(Preset::kMinNormSns, 1) : make(Preset::kPrediKCSLong, 1, mode == 1);
     Vec q = start_pose();
     if (worst) {
       q << 0.0, -0.742, 0.6, 2.251, 0.3, 0.127, 0.0;
@@ -369,7 +339,11 @@ int main(int argc, char** argv) {
       lat.push_back(static_cast<double>(b - a));
       scaled += (o.flags & kFlagTwistScaled) ? 1 : 0;
     }
-    const char* name = worst ? "fastpath_sns_worst" : "fastpath_sns";
+    const char* name = mode == 0 ? "fastpath" : worst ? "fastpath_sns_worst" : "fastpath_sns";
+    if (mode == 0) {
+      j.add("fastpath_window_arms", c->predikcs().alive_arms());
+      std::printf("fast path: %d arms in the window\n", c->predikcs().alive_arms());
+    }
     j.add((std::string(name) + "_median_ns").c_str(), percentile(lat, 0.5));
     j.add((std::string(name) + "_p999_ns").c_str(), percentile(lat, 0.999));
     std::printf("%s: median %.0f ns, p99.9 %.0f ns (twist scaled in %ld of %d calls)\n", name,
