@@ -19,7 +19,8 @@ struct Regs {
 };
 Regs cpuid(unsigned leaf, unsigned sub) {
   Regs r = {0, 0, 0, 0};
-  if (__get_cpuid_max(leaf & 0x80000000u, nullptr) < leaf) return r;
+  // (GCC's cpuid.h returns unsigned, clang's int)
+  if (static_cast<unsigned>(__get_cpuid_max(leaf & 0x80000000u, nullptr)) < leaf) return r;
   __cpuid_count(leaf, sub, r.a, r.b, r.c, r.d);
   return r;
 }

@@ -18,6 +18,7 @@ import time
 # source tree. capi/src/predikcs.cpp instantiates every controller of both profiles.
 SOURCES = [
     "capi/src/predikcs.cpp",
+    "capi/src/cpu_variant.cpp",  # cpuid: x86 code, compiler-dependent headers
     "core/src/kinematics.cpp",
     "robots/generated/fetch_gripper.cpp",
     "robots/generated/fetch_wrist.cpp",
