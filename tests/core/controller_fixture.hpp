@@ -65,4 +65,26 @@ inline void set_test_goals(Ctl* c) {
   c->operator_model().set_goals(g, 4);
 }
 
+// One cycle's input at time `now`: q, measured velocities v (zero when not given), a fresh twist.
+inline pks::StepInput<N> input(const Vec& q, const Vec& v, const pks::Vec6& u, double now) {
+  pks::StepInput<N> in;
+  in.q = q;
+  in.v = v;
+  in.twist = u;
+  in.twist_time_s = now;
+  in.now_s = now;
+  in.gripper_event = false;
+  return in;
+}
+inline pks::StepInput<N> input(const Vec& q, const pks::Vec6& u, double now) {
+  return input(q, Vec::Zero(), u, now);
+}
+
+// A budget of n search units.
+inline pks::Budget steps(std::int64_t n) {
+  pks::Budget b;
+  b.steps = n;
+  return b;
+}
+
 }  // namespace pks_test

@@ -17,23 +17,6 @@ using namespace pks_test;
 
 static long g_cycles = 100000;
 
-static StepInput<N> input(const Vec& q, const Vec6& u, double now) {
-  StepInput<N> in;
-  in.q = q;
-  in.v = Vec::Zero();
-  in.twist = u;
-  in.twist_time_s = now;
-  in.now_s = now;
-  in.gripper_event = false;
-  return in;
-}
-
-static Budget steps(std::int64_t n) {
-  Budget b;
-  b.steps = n;
-  return b;
-}
-
 // Checks every guarantee of one output; returns the worst nullspace leak |J qdot - J J^+ u|.
 static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutput<N>& out) {
   const Chain<N>& ch = c.chain();

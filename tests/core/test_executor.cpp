@@ -26,23 +26,6 @@ using namespace pks_test;
 
 static long g_cases = 100000;
 
-static StepInput<N> input(const Vec& q, const Vec& v, const Vec6& u, double now) {
-  StepInput<N> in;
-  in.q = q;
-  in.v = v;
-  in.twist = u;
-  in.twist_time_s = now;
-  in.now_s = now;
-  in.gripper_event = false;
-  return in;
-}
-
-static Budget steps(std::int64_t n) {
-  Budget b;
-  b.steps = n;
-  return b;
-}
-
 static Jacobian<N> jacobian_at(const Vec& q) {
   Jacobian<N> J;
   fetch()->jacobian(q.data(), J.data());
