@@ -62,9 +62,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 3
+#define PKS_VERSION_MINOR 4
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.3.0"
+#define PKS_VERSION_STRING "0.4.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -166,12 +166,16 @@ enum pks_preset_code {
   /* Not the paper's: the local baselines a user would try (docs/c-api.md lists them). */
   PKS_PRESET_MIN_NORM_SNS = 7,      /* min-norm with Saturation in the Null Space (sns = 1) */
   PKS_PRESET_DAMPED_SNS = 8,        /* damped least squares with Saturation in the Null Space */
-  PKS_PRESET_SERVO_LIKE = 9         /* follows MoveIt Servo's published behaviour (not its
+  PKS_PRESET_SERVO_LIKE = 9,        /* follows MoveIt Servo's published behaviour (not its
                                        code): undamped pseudo-inverse, condition-number
                                        slowdown 17 / halt 30, halt at a 0.1 rad joint-limit
                                        margin, velocity limits by scaling, 0.1 s timeout */
+  /* The recommended controller (docs/algorithms.md, "The recommended preset"): PrediKCS with
+   * the executor in its fast path and rollouts, damped least squares and commitment to a plan;
+   * its parameters were chosen on training scenarios only (docs/study.md). */
+  PKS_PRESET_PREDIKCS = 10
 };
-#define PKS_PRESET_COUNT 10
+#define PKS_PRESET_COUNT 11
 
 typedef int32_t pks_clamp_t;
 enum pks_clamp_code {
@@ -329,7 +333,19 @@ typedef struct pks_predikcs_config_t {
   double align_threshold_rad; /* discard rule of eq. 13, [0, 100] */
   double best_hysteresis;  /* not in the paper: last cycle's best arm is displaced only by an arm
                               whose value beats its own by this fraction of |its value|, [0, 10];
-                              0 (every preset) = the paper's argmax */
+                              0 (every preset but PKS_PRESET_PREDIKCS) = the paper's argmax */
+  double best_confidence;  /* not in the paper: and only by an arm better by this many standard
+                              errors of the difference (from the spread of each arm's k
+                              returns), [0, 100]; 0 = off (every preset but PKS_PRESET_PREDIKCS) */
+  double law_damping;      /* not in the paper: > 0 solves the task part (fast path and rollouts)
+                              by damped least squares with this constant lambda, [0, 10];
+                              0 = the manipulability rule of damping_max / damping_manip_threshold */
+  double pull_speed_max_rad_s; /* not in the paper: > 0 caps the nullspace pull alpha (q* - q)
+                              at this largest joint speed (direction kept), [0, 100]; 0 = no cap */
+  int32_t rollout_executor; /* 0/1: the rollouts step the executor (Saturation in the Null Space
+                              within each rollout step's velocity, position and acceleration
+                              boxes) instead of eq. 10 and the clamp; 1 only in PKS_PRESET_PREDIKCS */
+  int32_t reserved1;       /* 0 */
   pks_reward_t reward;
 } pks_predikcs_config_t;
 

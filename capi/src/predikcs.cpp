@@ -60,6 +60,7 @@ static_assert(PKS_PRESET_MIN_NORM == static_cast<int>(pks::Preset::kMinNorm) &&
                   PKS_PRESET_MIN_NORM_SNS == static_cast<int>(pks::Preset::kMinNormSns) &&
                   PKS_PRESET_DAMPED_SNS == static_cast<int>(pks::Preset::kDampedSns) &&
                   PKS_PRESET_SERVO_LIKE == static_cast<int>(pks::Preset::kServoLike) &&
+                  PKS_PRESET_PREDIKCS == static_cast<int>(pks::Preset::kPrediKCS) &&
                   PKS_PRESET_COUNT == pks::kPresetCount,
               "PKS_PRESET_* mirror pks::Preset");
 static_assert(PKS_JOINT_REVOLUTE == static_cast<int>(pks::JointType::kRevolute) &&
@@ -300,6 +301,10 @@ pks::Params to_params(const pks_config_t& c) {
   p.voo_sigma_frac = c.predikcs.voo_sigma_frac;
   p.align_threshold = c.predikcs.align_threshold_rad;
   p.best_hysteresis = c.predikcs.best_hysteresis;
+  p.best_confidence = c.predikcs.best_confidence;
+  p.law_damping = c.predikcs.law_damping;
+  p.pull_speed_max = c.predikcs.pull_speed_max_rad_s;
+  p.rollout_executor = c.predikcs.rollout_executor != 0;
   reward_to(c.predikcs.reward, &p.reward);
   p.op_model = c.op.model == PKS_OP_MODEL_LINE ? pks::OperatorModelKind::kLine
                                                : pks::OperatorModelKind::kGoal;
@@ -347,6 +352,11 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.voo_sigma_frac = p.voo_sigma_frac;
   c->predikcs.align_threshold_rad = p.align_threshold;
   c->predikcs.best_hysteresis = p.best_hysteresis;
+  c->predikcs.best_confidence = p.best_confidence;
+  c->predikcs.law_damping = p.law_damping;
+  c->predikcs.pull_speed_max_rad_s = p.pull_speed_max;
+  c->predikcs.rollout_executor = p.rollout_executor ? 1 : 0;
+  c->predikcs.reserved1 = 0;
   reward_from(p.reward, &c->predikcs.reward);
   c->op.model = p.op_model == pks::OperatorModelKind::kLine ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
   c->op.noise_frac = p.op_noise_frac;
@@ -389,9 +399,10 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
       (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
       (c.sns != 0 && c.sns != 1) ||
+      (c.predikcs.rollout_executor != 0 && c.predikcs.rollout_executor != 1) ||
       c.cpu_variant < PKS_CPU_AUTO || c.cpu_variant >= PKS_CPU_VARIANT_COUNT)
     return PKS_ERR_BAD_ENUM;
-  if (c.reserved0 != 0) return PKS_ERR_CONFIG_INVALID;
+  if (c.reserved0 != 0 || c.predikcs.reserved1 != 0) return PKS_ERR_CONFIG_INVALID;
 
   const Range r[] = {
       {c.period_s, 1e-4, 10.0},
@@ -421,11 +432,14 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikcs.voo_sigma_frac, 0.0, 10.0},
       {c.predikcs.align_threshold_rad, 0.0, 100.0},
       {c.predikcs.best_hysteresis, 0.0, 10.0},
+      {c.predikcs.best_confidence, 0.0, 100.0},
+      {c.predikcs.law_damping, 0.0, 10.0},
+      {c.predikcs.pull_speed_max_rad_s, 0.0, 100.0},
       {c.predikct.window_s, 1e-3, 100.0},
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 30 fields
+  for (const Range& x : r)  // bound: 33 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -437,7 +451,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 30 fields
+  for (const Range& x : r)  // bound: 33 fields
     if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
   // Both servo thresholds or neither, slowdown in [1, halt).
   if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||

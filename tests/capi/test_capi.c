@@ -357,6 +357,33 @@ static void m_sns_on(pks_config_t* c) {
   c->servo_cond_halt = 30.0;
   c->servo_limit_margin_rad = 0.1;
 }
+/* The recommended preset's fields (PKS_PRESET_PREDIKCS). */
+static void m_rollout_executor2(pks_config_t* c) { c->predikcs.rollout_executor = 2; }
+static void m_reserved1(pks_config_t* c) { c->predikcs.reserved1 = 1; }
+static void m_confidence_nan(pks_config_t* c) { c->predikcs.best_confidence = NAN; }
+static void m_confidence_big(pks_config_t* c) { c->predikcs.best_confidence = 100.5; }
+static void m_law_damping_neg(pks_config_t* c) { c->predikcs.law_damping = -0.01; }
+static void m_law_damping_inf(pks_config_t* c) { c->predikcs.law_damping = INFINITY; }
+static void m_recommended_on(pks_config_t* c) {
+  c->predikcs.rollout_executor = 1;
+  c->predikcs.law_damping = 0.05;
+  c->predikcs.best_confidence = 1.0;
+}
+
+static void test_recommended_config(void** s) {
+  pks_config_t cfg;
+  (void)s;
+  assert_int_equal(init_with(m_rollout_executor2), PKS_ERR_BAD_ENUM);
+  assert_int_equal(init_with(m_reserved1), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_confidence_nan), PKS_ERR_NOT_FINITE);
+  assert_int_equal(init_with(m_confidence_big), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_law_damping_neg), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_law_damping_inf), PKS_ERR_NOT_FINITE);
+  assert_int_equal(init_with(m_recommended_on), PKS_OK);
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_PREDIKCS, "fetch_gripper"), PKS_OK);
+  assert_int_equal(cfg.algorithm, PKS_ALGORITHM_PREDIKCS);
+  assert_int_equal(cfg.sns, 1);
+}
 
 static void test_executor_config(void** s) {
   pks_config_t cfg;
@@ -374,8 +401,14 @@ static void test_executor_config(void** s) {
   assert_int_equal(init_with(m_sns_on), PKS_OK);
   for (p = 0; p < PKS_PRESET_COUNT; ++p) {
     assert_int_equal(pks_config_default(&cfg, p, "fetch_gripper"), PKS_OK);
-    assert_int_equal(cfg.sns, p == PKS_PRESET_MIN_NORM_SNS || p == PKS_PRESET_DAMPED_SNS);
+    assert_int_equal(cfg.sns, p == PKS_PRESET_MIN_NORM_SNS || p == PKS_PRESET_DAMPED_SNS ||
+                                  p == PKS_PRESET_PREDIKCS);
     assert_int_equal(cfg.sns_max_iterations, 8);
+    /* The recommended preset's additions are off in every other preset. */
+    assert_int_equal(cfg.predikcs.rollout_executor, p == PKS_PRESET_PREDIKCS);
+    assert_true((cfg.predikcs.law_damping > 0.0) == (p == PKS_PRESET_PREDIKCS));
+    assert_true((cfg.predikcs.best_confidence > 0.0) == (p == PKS_PRESET_PREDIKCS));
+    assert_int_equal(cfg.predikcs.reserved1, 0);
     assert_true((cfg.servo_cond_halt > 0.0) == (p == PKS_PRESET_SERVO_LIKE));
     assert_true((cfg.servo_limit_margin_rad > 0.0) == (p == PKS_PRESET_SERVO_LIKE));
   }
@@ -1321,6 +1354,7 @@ int main(void) {
       cmocka_unit_test(test_config_default_errors),
       cmocka_unit_test(test_init_errors),
       cmocka_unit_test(test_executor_config),
+      cmocka_unit_test(test_recommended_config),
       cmocka_unit_test(test_failed_init_invalidates),
       cmocka_unit_test(test_every_preset_and_profile),
       cmocka_unit_test(test_not_initialised),

@@ -463,8 +463,12 @@ static void test_presets(void** s) {
   for (int i = 0; i < kPresetCount; ++i) {
     const Params p = preset_params(static_cast<Preset>(i));
     const bool new_one = i >= static_cast<int>(Preset::kMinNormSns);
+    const bool recommended = i == static_cast<int>(Preset::kPrediKCS);
     assert_true(p.sns == (i == static_cast<int>(Preset::kMinNormSns) ||
-                          i == static_cast<int>(Preset::kDampedSns)));
+                          i == static_cast<int>(Preset::kDampedSns) || recommended));
+    assert_true(p.rollout_executor == recommended);
+    assert_true((p.law_damping > 0.0) == recommended);
+    assert_true((p.best_confidence > 0.0) == recommended);
     assert_true((p.servo_cond_halt > 0.0) == (i == static_cast<int>(Preset::kServoLike)));
     if (!new_one) assert_true(p.servo_limit_margin == 0.0 && p.damping_max == 0.05);
   }

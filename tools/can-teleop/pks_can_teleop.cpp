@@ -232,7 +232,7 @@ struct Options {
 int preset_code(const std::string& s) {
   const char* names[] = {"min_norm", "damped", "gradient_projection", "predikct", "predikcs_short",
                          "predikcs_long", "predikcs_on_robot", "min_norm_sns", "damped_sns",
-                         "servo_like"};
+                         "servo_like", "predikcs"};
   static_assert(sizeof(names) / sizeof(names[0]) == PKS_PRESET_COUNT, "a name per preset");
   for (int i = 0; i < PKS_PRESET_COUNT; ++i)
     if (s == names[i]) return i;

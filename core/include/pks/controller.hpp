@@ -84,8 +84,8 @@ class Controller {
                              p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
                              p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
                              p.reward.limit_zone, p.tree_reward.limit_zone, p.servo_cond_slowdown,
-                             p.servo_cond_halt, p.servo_limit_margin};
-    for (double x : nonneg)  // bound: 18
+                             p.servo_cond_halt, p.servo_limit_margin, p.best_confidence, p.law_damping, p.pull_speed_max};
+    for (double x : nonneg)  // bound: 21
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double unit[] = {p.w, p.gamma, p.tree_gamma};
     for (double x : unit)  // bound: 3
@@ -285,6 +285,8 @@ class Controller {
         *null = kct_.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
         return;
       case Algorithm::kPrediKCS: {
+        // law_damping: damped least squares, as in the rollouts (PrediKCS::evaluate).
+        if (p_.law_damping > 0.0) ev.P.factor(ev.J, p_.law_damping * p_.law_damping);
         *task = ev.P.solve(in.twist);
         Vec target;
         if (!kcs_.best(&target, nullptr)) {
@@ -292,7 +294,8 @@ class Controller {
           return;
         }
         out->target = target;
-        *null = ev.P.project_nullspace(p_.alpha * chain_.difference(target, in.q));  // eqs. 9-10
+        *null = ev.P.project_nullspace(kcs_.pull(target, in.q),  // eqs. 9-10
+                                       kcs_.nullspace_passes());
         return;
       }
     }
@@ -312,51 +315,9 @@ class Controller {
   // The law's damping is the one its task part used (the cycle's, or the damped baseline's).
   void execute(const Boxes& box, const ChainEval<N>& ev, const Vec6& u, const Vec& task,
                const Vec& null, StepOutput<N>* out, Vec* qdot) {
-    double lo[N], hi[N];
-    const double dv = p_.accel_limit * p_.period_s;
-    for (int j = 0; j < N; ++j) {  // bound: N joints
-      const double alo = last_qdot_(j) - dv, ahi = last_qdot_(j) + dv;
-      lo[j] = box.lo[j] > alo ? box.lo[j] : alo;
-      hi[j] = box.hi[j] < ahi ? box.hi[j] : ahi;
-      if (!(lo[j] <= hi[j])) {
-        lo[j] = box.lo[j];
-        hi[j] = box.hi[j];
-      }
-    }
-    // No scale of the law's own task part fits the acceleration boxes (the arm moves too fast to
-    // follow the twist at any scale, or to stop, within one period): go to the widened boxes
-    // below at once, rather than after a run that saturates joints in boxes it cannot meet.
-    // O(N).
-    double s0 = 0.0, s1 = 1.0;
-    for (int j = 0; j < N && s0 <= s1; ++j) {  // bound: N joints
-      double a = 0.0, b = -1.0;
-      (void)executor_detail::scale_interval(0.0, task(j), lo[j] - kBoxTolerance,
-                                            hi[j] + kBoxTolerance, &a, &b);
-      s0 = a > s0 ? a : s0;
-      s1 = b < s1 ? b : s1;
-    }
-    ExecutorResult r;
-    r.feasible = false;
-    if (s0 <= s1)
-      r = sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
-    if (!r.feasible) {
-      // The acceleration boxes exclude every scaled solution (the arm moves too fast to follow
-      // the twist at any scale, or to stop, within one period): each box is widened to reach
-      // 0, so that a joint may brake harder than the limit (the drive's own limit then acts)
-      // and the twist is scaled down as little as that allows. These boxes contain 0: always
-      // feasible.
-      for (int j = 0; j < N; ++j) {  // bound: N joints
-        lo[j] = lo[j] < 0.0 ? lo[j] : 0.0;
-        hi[j] = hi[j] > 0.0 ? hi[j] : 0.0;
-        lo[j] = lo[j] > box.lo[j] ? lo[j] : box.lo[j];
-        hi[j] = hi[j] < box.hi[j] ? hi[j] : box.hi[j];
-      }
-      r = sns_execute<N>(ev.P, u, task, null, lo, hi, p_.sns_max_iterations, &exec_, qdot);
-    }
-    if (!r.feasible) {  // cannot happen (the safety boxes contain 0), but stay safe
-      qdot->setZero();
-      r.scale = 0.0;
-    }
+    const ExecutorResult r =
+        execute_in_boxes<N>(ev.P, u, task, null, box.lo, box.hi, last_qdot_,
+                            p_.accel_limit * p_.period_s, p_.sns_max_iterations, &exec_, qdot);
     out->task_scale = r.scale;
     if (r.scale < 1.0) out->flags |= kFlagTwistScaled;
     if (r.null_scale < 1.0) out->flags |= kFlagNullspaceScaled;
@@ -401,24 +362,9 @@ class Controller {
   }
 
 
-  // Joint j's safety box: the velocity limit, and the position limit reached in one period
-  // (outside the range, only motion back). Always contains 0.
+  // Joint j's safety box over one control period (pks/executor.hpp).
   void safety_box(const Vec& q, int j, double* lo, double* hi, bool* outside) const {
-    *lo = -chain_.velocity()[j];
-    *hi = chain_.velocity()[j];
-    *outside = false;
-    if (!chain_.bounded(j)) return;
-    const double plo = (chain_.lower()[j] - q(j)) / p_.period_s;
-    const double phi = (chain_.upper()[j] - q(j)) / p_.period_s;
-    *outside = plo > 0.0 || phi < 0.0;
-    *hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, *hi);
-    *lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, *lo, 0.0);
-    // (upper - q) / T * T can round one ulp past upper - q: step the bound inward until
-    // q + bound * T stays inside (at most a few ulp; bound: 8 steps).
-    for (int i = 0; i < 8 && *hi > 0.0 && q(j) + *hi * p_.period_s > chain_.upper()[j]; ++i)
-      *hi = std::nextafter(*hi, 0.0);
-    for (int i = 0; i < 8 && *lo < 0.0 && q(j) + *lo * p_.period_s < chain_.lower()[j]; ++i)
-      *lo = std::nextafter(*lo, 0.0);
+    pks::safety_box<N>(chain_, q, j, p_.period_s, lo, hi, outside);
   }
 
   // The largest s in [0, 1] such that task + s * null stays inside every joint's safety box and

@@ -47,7 +47,9 @@
 
 #include <cmath>
 
+#include "pks/chain.hpp"
 #include "pks/kinematics.hpp"
+#include "pks/plant.hpp"
 
 namespace pks {
 
@@ -347,6 +349,87 @@ ExecutorResult sns_execute(const Jacobian<N>& J, double damping2, const Vec6& u,
   PseudoInverse<N> P0;
   P0.factor(J, damping2);
   return sns_execute<N>(P0, u, P0.solve(u), z, lo, hi, max_iterations, scratch, qdot, refine);
+}
+
+// Joint j's safety box for a velocity held `period` s from q: the velocity limit, and the
+// position limit reached in one period (outside the range, only motion back). Always contains
+// 0. The fast path (period = the control period) and the rollouts that step the executor
+// (period = their step) use this one definition.
+template <int N>
+void safety_box(const Chain<N>& chain, const VecN<N>& q, int j, double period, double* lo,
+                double* hi, bool* outside) {
+  *lo = -chain.velocity()[j];
+  *hi = chain.velocity()[j];
+  *outside = false;
+  if (!chain.bounded(j)) return;
+  const double plo = (chain.lower()[j] - q(j)) / period;
+  const double phi = (chain.upper()[j] - q(j)) / period;
+  *outside = plo > 0.0 || phi < 0.0;
+  *hi = plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, *hi);
+  *lo = plant_detail::clampd(plo < 0.0 ? plo : 0.0, *lo, 0.0);
+  // (upper - q) / T * T can round one ulp past upper - q: step the bound inward until
+  // q + bound * T stays inside (at most a few ulp; bound: 8 steps).
+  for (int i = 0; i < 8 && *hi > 0.0 && q(j) + *hi * period > chain.upper()[j]; ++i)
+    *hi = std::nextafter(*hi, 0.0);
+  for (int i = 0; i < 8 && *lo < 0.0 && q(j) + *lo * period < chain.lower()[j]; ++i)
+    *lo = std::nextafter(*lo, 0.0);
+}
+
+// The executor on a law's task part J^+ u and nullspace part, within each joint's safety box
+// [safe_lo, safe_hi] intersected with the acceleration box last +- dv (the safety box alone
+// for a joint where that is empty; each widened to reach 0 when no scale fits them). P is the
+// factorization the task part used (its damping is the law's). Always returns a feasible
+// result inside the safety boxes. The fast path (Controller::execute) and the rollouts that
+// step the executor (PrediKCS::step_once) call this one definition.
+// Cost: at most two sns_execute calls.
+template <int N>
+ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& task,
+                                const VecN<N>& null, const double* safe_lo,
+                                const double* safe_hi, const VecN<N>& last, double dv,
+                                int max_iterations, ExecutorScratch<N>* scratch, VecN<N>* qdot) {
+  double lo[N], hi[N];
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    const double alo = last(j) - dv, ahi = last(j) + dv;
+    lo[j] = safe_lo[j] > alo ? safe_lo[j] : alo;
+    hi[j] = safe_hi[j] < ahi ? safe_hi[j] : ahi;
+    if (!(lo[j] <= hi[j])) {
+      lo[j] = safe_lo[j];
+      hi[j] = safe_hi[j];
+    }
+  }
+  // No scale of the law's own task part fits the acceleration boxes (the arm moves too fast to
+  // follow the twist at any scale, or to stop, within one period): go to the widened boxes
+  // below at once, rather than after a run that saturates joints in boxes it cannot meet.
+  // O(N).
+  double s0 = 0.0, s1 = 1.0;
+  for (int j = 0; j < N && s0 <= s1; ++j) {  // bound: N joints
+    double a = 0.0, b = -1.0;
+    (void)executor_detail::scale_interval(0.0, task(j), lo[j] - kBoxTolerance,
+                                          hi[j] + kBoxTolerance, &a, &b);
+    s0 = a > s0 ? a : s0;
+    s1 = b < s1 ? b : s1;
+  }
+  ExecutorResult r;
+  r.feasible = false;
+  if (s0 <= s1) r = sns_execute<N>(P, u, task, null, lo, hi, max_iterations, scratch, qdot);
+  if (!r.feasible) {
+    // The acceleration boxes exclude every scaled solution: each box is widened to reach 0, so
+    // that a joint may brake harder than the limit (the drive's own limit then acts) and the
+    // twist is scaled down as little as that allows. These boxes contain 0: always feasible.
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      lo[j] = lo[j] < 0.0 ? lo[j] : 0.0;
+      hi[j] = hi[j] > 0.0 ? hi[j] : 0.0;
+      lo[j] = lo[j] > safe_lo[j] ? lo[j] : safe_lo[j];
+      hi[j] = hi[j] < safe_hi[j] ? hi[j] : safe_hi[j];
+    }
+    r = sns_execute<N>(P, u, task, null, lo, hi, max_iterations, scratch, qdot);
+  }
+  if (!r.feasible) {  // cannot happen (the safety boxes contain 0), but stay safe
+    qdot->setZero();
+    r.scale = 0.0;
+    r.null_scale = 0.0;
+  }
+  return r;
 }
 
 }  // namespace pks

@@ -140,6 +140,17 @@ class PseudoInverse {
     return z - J_.transpose() * solve6(Jz);
   }
 
+  // project_nullspace applied `passes` times. Damped, one pass leaves J result =
+  // lambda^2 (J J^T + lambda^2 I)^-1 J z: each further pass multiplies that by the same factor,
+  // lambda^2 / (sigma^2 + lambda^2) per singular direction, so the leak vanishes where J is
+  // well conditioned and stays damped where it is not. passes = 1 is project_nullspace.
+  // Cost passes (2*6*N + 6^2).
+  VecN<N> project_nullspace(const VecN<N>& z, int passes) const {
+    VecN<N> r = project_nullspace(z);
+    for (int i = 1; i < passes; ++i) r = project_nullspace(r);  // bound: passes (callers: <= 3)
+    return r;
+  }
+
   // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
   // same algebra, damped or not). Cost 2*6*N + 6^2.
   VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {

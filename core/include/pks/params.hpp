@@ -124,6 +124,25 @@ struct Params {
   // best arm keeps its place unless another arm's value beats its own by this fraction of
   // |its value|. docs/algorithms.md.
   double best_hysteresis = 0.0;
+  // Confidence-aware commitment (not in the paper; 0 = off): an arm displaces last cycle's
+  // best arm only when its value exceeds the incumbent's by this many standard errors of the
+  // difference (from the spread of each arm's weighted rollout returns), on top of
+  // best_hysteresis. docs/algorithms.md.
+  double best_confidence = 0.0;
+  // The law PrediKCS's fast path and rollouts share (not in the paper): law_damping > 0 solves
+  // the task part with this constant lambda (damped least squares) instead of the
+  // manipulability rule above; rollout_executor steps each rollout through the executor
+  // (Saturation in the Null Space within the velocity, position and acceleration boxes of a
+  // rollout step, pks/executor.hpp) instead of eq. 10 and the clamp, so that an arm is scored by
+  // what the arm would really do. Rollouts with the executor run one at a time (no lanes).
+  // With law_damping the nullspace term is projected twice (PseudoInverse::project_nullspace):
+  // one damped projection lets lambda^2 (J J^T + lambda^2 I)^-1 J z into the task.
+  double law_damping = 0.0;
+  bool rollout_executor = false;
+  // The largest joint speed of the nullspace pull alpha (q* - q), rad/s (0 = no cap): the pull
+  // is scaled down, direction kept (PrediKCS::pull). A fast nullspace motion that the
+  // acceleration-limited joints follow each at its own pace leaves the nullspace meanwhile.
+  double pull_speed_max = 0.0;
   RewardWeights reward = {};
 
   // Operator model -----------------------------------------------------------------------------
@@ -159,8 +178,12 @@ enum class Preset : int {
   kMinNormSns = 7,      // min-norm with Saturation in the Null Space
   kDampedSns = 8,       // damped least squares with Saturation in the Null Space
   kServoLike = 9,       // MoveIt Servo's documented behaviour (not its code)
+  // The recommended PrediKCS (docs/algorithms.md, "The recommended preset"): the executor in
+  // the fast path and in the rollouts, damped least squares, commitment to a plan; parameters
+  // chosen on scenarios/tune-train-* only.
+  kPrediKCS = 10,
 };
-constexpr int kPresetCount = 10;
+constexpr int kPresetCount = 11;
 
 inline Params preset_params(Preset p) {
   Params out;
@@ -205,6 +228,16 @@ inline Params preset_params(Preset p) {
       out.servo_cond_halt = 30.0;
       out.servo_limit_margin = 0.1;
       out.stale_timeout_s = 0.1;
+      break;
+    case Preset::kPrediKCS:
+      out.algorithm = Algorithm::kPrediKCS;
+      out.dt = 1.0; out.h = 11.0; out.tau = 3.0; out.w = 0.5;
+      out.sns = true;
+      out.law_damping = 0.05;
+      out.rollout_executor = true;
+      out.alpha = 1.0;
+      out.best_hysteresis = 0.1;
+      out.best_confidence = 1.0;
       break;
   }
   return out;

@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include "pks/chain.hpp"
+#include "pks/executor.hpp"
 #include "pks/operator_model.hpp"
 #include "pks/rollout_lanes.hpp"
 
@@ -118,7 +119,7 @@ class PrediKCS {
     lanes_state(work_.step, l, &work_.q, &work_.v);
     work_.goal = arms_[work_.slot].r[work_.rollout].goal;
     work_.cur = 0;
-    chain_->evaluate(work_.q, p_.damping_max, p_.damping_manip_threshold, &work_.ev[0]);
+    evaluate(work_.q, &work_.ev[0]);
   }
 
   // A new control cycle: the actual state the window is aligned to. Evicts arms older than tau
@@ -179,6 +180,19 @@ class PrediKCS {
     return false;
   }
   const Sizes& sizes() const { return sz_; }
+  // The nullspace pull of eq. 9, alpha (q* - q), capped at pull_speed_max (largest joint speed;
+  // direction kept). The fast path and the rollouts use this one definition. O(N).
+  Vec pull(const Vec& target, const Vec& q) const {
+    Vec z = p_.alpha * chain_->difference(target, q);
+    if (p_.pull_speed_max > 0.0) {
+      const double big = z.cwiseAbs().maxCoeff();
+      if (big > p_.pull_speed_max) z *= p_.pull_speed_max / big;
+    }
+    return z;
+  }
+  // Passes of the nullspace projection in the fast path and the rollouts: two with
+  // law_damping (the damped projection's leak into the task squared), else eq. 10's one.
+  int nullspace_passes() const { return p_.law_damping > 0.0 ? 2 : 1; }
 
   // Estimated value of target q* at the current state with a fresh set of `rollouts` rollouts
   // (used by tests and by the anytime benchmark as the reference evaluation). Does not touch the
@@ -207,6 +221,7 @@ class PrediKCS {
     Vec target;
     double t_gen;
     double value;
+    double sem2;  // squared standard error of value (best_confidence)
     std::uint32_t eval_cycle;
     bool alive;
     int n_rollouts;
@@ -298,7 +313,7 @@ class PrediKCS {
     Arm& a = arms_[slot];
     const double age = now_ - a.t_gen;
     const int a0 = static_cast<int>(std::lround(age / p_.dt));
-    double sum = 0.0;
+    double sum = 0.0, sum2 = 0.0;
     int n = 0;
     for (int r = 0; r < a.n_rollouts; ++r) {  // bound: kMaxRollouts
       const Rollout& ro = a.r[r];
@@ -329,6 +344,7 @@ class PrediKCS {
       if (ro.goal >= 0 && op_->uses_goals() && ro.goal < op_->goal_count())
         wgt = op_->goal_probability(ro.goal) / ro.p_gen;
       sum += val * wgt;
+      sum2 += (val * wgt) * (val * wgt);
       ++n;
     }
     a.eval_cycle = cycle_;
@@ -340,6 +356,10 @@ class PrediKCS {
       return;
     }
     a.value = sum / n;
+    // The spread of the weighted returns: var / n; with one surviving return, infinite (such an
+    // arm never displaces the incumbent under best_confidence).
+    const double var = n > 1 ? (sum2 - sum * a.value) / (n - 1) : HUGE_VAL;
+    a.sem2 = var > 0.0 ? var / n : 0.0;
     consider_best(slot);
   }
 
@@ -351,15 +371,26 @@ class PrediKCS {
     const double v = arms_[slot].value;
     return slot == incumbent_slot_ ? v + p_.best_hysteresis * std::fabs(v) : v;
   }
+  // Whether arm `slot` displaces the current best arm `best`: with best_confidence z > 0, when
+  // one of them is the incumbent, the other must be better by z standard errors of the
+  // difference as well (the incumbent is kept unless the challenger is better with confidence).
+  bool displaces(int slot, int best) const {
+    if (!(biased_value(slot) > biased_value(best))) return false;
+    if (!(p_.best_confidence > 0.0) || (slot != incumbent_slot_ && best != incumbent_slot_))
+      return true;
+    const double margin = p_.best_confidence * std::sqrt(arms_[slot].sem2 + arms_[best].sem2);
+    if (best == incumbent_slot_) return biased_value(slot) - biased_value(best) > margin;
+    return true;  // the incumbent back over a challenger: no margin asked of it
+  }
   void consider_best(int slot) {
     const Arm& a = arms_[slot];
     const bool current = best_slot_ >= 0 && arms_[best_slot_].alive &&
                          arms_[best_slot_].eval_cycle == cycle_ && best_slot_ != slot;
-    if (current && !(biased_value(slot) > biased_value(best_slot_))) return;
+    if (current && !displaces(slot, best_slot_)) return;
     // While the incumbent is not yet re-scored this cycle, no other arm displaces its target.
     if (!current && slot != incumbent_slot_ && incumbent_slot_ >= 0 &&
         arms_[incumbent_slot_].alive && arms_[incumbent_slot_].eval_cycle != cycle_ &&
-        p_.best_hysteresis > 0.0)
+        (p_.best_hysteresis > 0.0 || p_.best_confidence > 0.0))
       return;
     best_slot_ = slot;
     best_target_ = a.target;
@@ -553,7 +584,7 @@ class PrediKCS {
     work_.step = 0;
     work_.q0 = q_now_;
     work_.v0 = v_now_;
-    chain_->evaluate(q_now_, p_.damping_max, p_.damping_manip_threshold, &work_.ev0);
+    evaluate(q_now_, &work_.ev0);
   }
 
   // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need. With
@@ -614,7 +645,10 @@ class PrediKCS {
   // them, for a robot whose generated code has fk_jacobian_lanes.
   bool lanes_usable() const {
     if constexpr (Profile::kRolloutLanes) {
-      return p_.rollout_lanes && chain_->model()->fk_jacobian_lanes != nullptr &&
+      // The lanes compute the paper's law only (eq. 10 undamped away from singularities).
+      return p_.rollout_lanes && !p_.rollout_executor && !(p_.law_damping > 0.0) &&
+             !(p_.pull_speed_max > 0.0) &&
+             chain_->model()->fk_jacobian_lanes != nullptr &&
              op_->uses_goals();
     } else {
       return false;
@@ -707,14 +741,46 @@ class PrediKCS {
     }
   }
 
+  // FK, J and the law's factorization at q: the manipulability rule's damping, or with
+  // law_damping the constant lambda of the fast path (Controller::fast_path). Cost: one
+  // fk_jacobian and one or two 6x6 factorizations.
+  void evaluate(const Vec& q, ChainEval<N>* ev) const {
+    if (!(p_.law_damping > 0.0)) {
+      chain_->evaluate(q, p_.damping_max, p_.damping_manip_threshold, ev);
+      return;
+    }
+    chain_->evaluate(q, 0.0, p_.damping_manip_threshold, ev);  // m from the undamped factor
+    ev->lambda2 = p_.law_damping * p_.law_damping;
+    ev->P.factor(ev->J, ev->lambda2);
+  }
+
+  // The law's joint velocity for one rollout step of dt from (q, v): eq. 10, or with
+  // rollout_executor the fast path's executor (pks/executor.hpp: the same safety boxes over
+  // the step, the acceleration box around v, Saturation in the Null Space). Cost: two solves;
+  // with the executor at most 2 min(sns_max_iterations, N - 5) factorizations more.
+  Vec law(const ChainEval<N>& cur, const Vec6& u, const Vec& z, const Vec& q, const Vec& v) const {
+    if (!p_.rollout_executor && nullspace_passes() == 1)
+      return cur.P.solve_with_nullspace(u, z);  // eq. 10
+    const Vec task = cur.P.solve(u);
+    const Vec null = cur.P.project_nullspace(z, nullspace_passes());
+    if (!p_.rollout_executor) return task + null;
+    double lo[N], hi[N];
+    bool outside;
+    for (int j = 0; j < N; ++j) safety_box<N>(*chain_, q, j, p_.dt, &lo[j], &hi[j], &outside);  // bound: N
+    Vec qdot;
+    (void)execute_in_boxes<N>(cur.P, u, task, null, lo, hi, v, p_.accel_limit * p_.dt,
+                              p_.sns_max_iterations, &exec_, &qdot);
+    return qdot;
+  }
+
   // s_i -> s_{i+1} (eq. 11) and the reward of that transition (eqs. 14-17).
   void step_once(const Vec& target, const ChainEval<N>& cur, int goal, Rng* rng, Vec* q, Vec* v,
                  ChainEval<N>* next, double* reward) const {
     const Vec6 u = op_->sample_command(cur.pose, goal, rng);
-    const Vec z = p_.alpha * chain_->difference(target, *q);  // eq. 9
-    const Vec qdot = cur.P.solve_with_nullspace(u, z);  // eq. 10
+    const Vec z = pull(target, *q);  // eq. 9
+    const Vec qdot = law(cur, u, z, *q, *v);
     plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
-    chain_->evaluate(*q, p_.damping_max, p_.damping_manip_threshold, next);
+    evaluate(*q, next);
     *reward = transition_reward<N>(*chain_, p_.reward, cur.pose, u, p_.dt, *next, *q);
   }
 
@@ -723,7 +789,7 @@ class PrediKCS {
                    RolloutBuf* buf, int steps) const {
     Vec q = q0, v = v0;
     ChainEval<N> ev[2];
-    chain_->evaluate(q, p_.damping_max, p_.damping_manip_threshold, &ev[0]);
+    evaluate(q, &ev[0]);
     int c = 0;
     for (int i = 0; i < steps; ++i) {  // bound: steps <= kMaxSteps
       step_once(target, ev[c], goal, rng, &q, &v, &ev[1 - c], &buf->reward[i]);
@@ -780,6 +846,7 @@ class PrediKCS {
   Vec pending_target_ = Vec::Zero();
 
   SearchStats stats_;
+  mutable ExecutorScratch<N> exec_;  // the rollouts' executor (rollout_executor)
 };
 
 }  // namespace pks

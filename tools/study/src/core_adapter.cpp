@@ -29,6 +29,7 @@ pks_preset_t preset_of(const std::string& kind) {
   if (kind == "min-norm-sns") return PKS_PRESET_MIN_NORM_SNS;
   if (kind == "damped-sns") return PKS_PRESET_DAMPED_SNS;
   if (kind == "servo-like") return PKS_PRESET_SERVO_LIKE;
+  if (kind == "predikcs") return PKS_PRESET_PREDIKCS;
   throw std::runtime_error("not a core controller kind: '" + kind + "'");
 }
 
@@ -64,6 +65,10 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "voo_sigma_frac") c->predikcs.voo_sigma_frac = v;
     else if (k == "align_threshold") c->predikcs.align_threshold_rad = v;
     else if (k == "best_hysteresis") c->predikcs.best_hysteresis = v;
+    else if (k == "best_confidence") c->predikcs.best_confidence = v;
+    else if (k == "law_damping") c->predikcs.law_damping = v;
+    else if (k == "pull_speed_max") c->predikcs.pull_speed_max_rad_s = v;
+    else if (k == "rollout_executor") c->predikcs.rollout_executor = v != 0.0 ? 1 : 0;
     else if (k == "reward_distance") reward.distance = v;
     else if (k == "reward_manipulability") reward.manipulability = v;
     else if (k == "reward_joint_limit") reward.joint_limit = v;

@@ -464,7 +464,8 @@ int Scenario::plant_ticks_per(double hz) const {
 const std::vector<std::string>& controller_kinds() {
   static const std::vector<std::string> k = {
       "min-norm", "damped", "gradient-projection", "predikct", "predikcs-short", "predikcs-long",
-      "predikcs-on-robot", "ik-target", "min-norm-sns", "damped-sns", "servo-like"};
+      "predikcs-on-robot", "ik-target", "min-norm-sns", "damped-sns", "servo-like",
+      "predikcs"};
   return k;
 }
 
@@ -476,7 +477,8 @@ const std::vector<std::string>& controller_param_keys() {
       "reward_limit_zone", "op_model", "op_noise_frac", "op_min_speed", "goal_dt", "line_noise",
       "damping", "damping_max", "damping_m0", "gradient_gain", "nullspace_within_limits", "accel_limit",
       "limit_output_accel", "seed_offset", "sns", "sns_max_iterations", "servo_cond_slowdown",
-      "servo_cond_halt", "servo_limit_margin",
+      "servo_cond_halt", "servo_limit_margin", "best_confidence", "law_damping", "rollout_executor",
+      "pull_speed_max",
       // the study's own
       "budget_steps",
       // the IK-target controller (tools/study/src/ik_target.cpp)
