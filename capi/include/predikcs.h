@@ -182,7 +182,10 @@ enum pks_clamp_code {
 typedef int32_t pks_op_model_t;
 enum pks_op_model_code {
   PKS_OP_MODEL_GOAL = 0, /* goal inference (eqs. 18-20) from the goals given by pks_set_goals */
-  PKS_OP_MODEL_LINE = 1  /* the operator keeps the current twist, with noise */
+  PKS_OP_MODEL_LINE = 1, /* the operator keeps the current twist, with noise */
+  PKS_OP_MODEL_GAMEPAD = 2 /* a gamepad operator: one mode (linear or angular) at a time, through
+                              a pre-pose before each goal of pks_set_goals (docs/algorithms.md);
+                              runs without the rollout lanes */
 };
 
 typedef int32_t pks_joint_type_t;
@@ -311,6 +314,11 @@ typedef struct pks_op_config_t {
   double min_speed;        /* floor of the predicted command magnitude, [0, 100] */
   double goal_dt_s;        /* the twist is applied this long for goal inference, [1e-3, 100] */
   double line_noise;       /* sigma of the line model, [0, 100] */
+  double gamepad_approach_m; /* gamepad model: the pre-pose is this far back along the goal's
+                                x axis, [0, 10]; 0 = straight to the goal */
+  double gamepad_switch_ratio; /* gamepad model: the operator leaves its current mode when the
+                                  other mode's time to go exceeds this multiple of its own,
+                                  [1, 1e6] */
 } pks_op_config_t;
 
 /* PrediKCS (section 4). The derived sizes must fit the profile

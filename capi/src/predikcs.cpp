@@ -301,12 +301,15 @@ pks::Params to_params(const pks_config_t& c) {
   p.align_threshold = c.predikcs.align_threshold_rad;
   p.best_hysteresis = c.predikcs.best_hysteresis;
   reward_to(c.predikcs.reward, &p.reward);
-  p.op_model = c.op.model == PKS_OP_MODEL_LINE ? pks::OperatorModelKind::kLine
-                                               : pks::OperatorModelKind::kGoal;
+  p.op_model = c.op.model == PKS_OP_MODEL_LINE      ? pks::OperatorModelKind::kLine
+               : c.op.model == PKS_OP_MODEL_GAMEPAD ? pks::OperatorModelKind::kGamepad
+                                                    : pks::OperatorModelKind::kGoal;
   p.op_noise_frac = c.op.noise_frac;
   p.op_min_speed = c.op.min_speed;
   p.goal_dt = c.op.goal_dt_s;
   p.line_noise = c.op.line_noise;
+  p.gamepad_approach_m = c.op.gamepad_approach_m;
+  p.gamepad_switch_ratio = c.op.gamepad_switch_ratio;
   p.tree_depth = c.predikct.depth;
   p.branch_q = c.predikct.branch_q;
   p.branch_u = c.predikct.branch_u;
@@ -348,11 +351,15 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.align_threshold_rad = p.align_threshold;
   c->predikcs.best_hysteresis = p.best_hysteresis;
   reward_from(p.reward, &c->predikcs.reward);
-  c->op.model = p.op_model == pks::OperatorModelKind::kLine ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
+  c->op.model = p.op_model == pks::OperatorModelKind::kLine      ? PKS_OP_MODEL_LINE
+                : p.op_model == pks::OperatorModelKind::kGamepad ? PKS_OP_MODEL_GAMEPAD
+                                                                 : PKS_OP_MODEL_GOAL;
   c->op.noise_frac = p.op_noise_frac;
   c->op.min_speed = p.op_min_speed;
   c->op.goal_dt_s = p.goal_dt;
   c->op.line_noise = p.line_noise;
+  c->op.gamepad_approach_m = p.gamepad_approach_m;
+  c->op.gamepad_switch_ratio = p.gamepad_switch_ratio;
   c->predikct.depth = p.tree_depth;
   c->predikct.branch_q = p.branch_q;
   c->predikct.branch_u = p.branch_u;
@@ -385,7 +392,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
 
   if (c.algorithm < PKS_ALGORITHM_MIN_NORM || c.algorithm > PKS_ALGORITHM_PREDIKCS ||
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
-      (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
+      (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE &&
+       c.op.model != PKS_OP_MODEL_GAMEPAD) ||
       (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
       (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
       (c.sns != 0 && c.sns != 1) ||
@@ -412,6 +420,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.op.min_speed, 0.0, 100.0},
       {c.op.goal_dt_s, 1e-3, 100.0},
       {c.op.line_noise, 0.0, 100.0},
+      {c.op.gamepad_approach_m, 0.0, 10.0},
+      {c.op.gamepad_switch_ratio, 1.0, 1e6},
       {c.predikcs.alpha, 0.0, 100.0},
       {c.predikcs.dt_s, 1e-3, 100.0},
       {c.predikcs.horizon_s, 0.0, 1000.0},
@@ -425,7 +435,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 30 fields
+  for (const Range& x : r)  // bound: 32 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -437,7 +447,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 30 fields
+  for (const Range& x : r)  // bound: 32 fields
     if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
   // Both servo thresholds or neither, slowdown in [1, halt).
   if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||

@@ -233,6 +233,13 @@ static void m_robot_unterminated(pks_config_t* c) { memset(c->robot, 'f', sizeof
 static void m_algorithm(pks_config_t* c) { c->algorithm = 5; }
 static void m_clamp(pks_config_t* c) { c->clamp = 2; }
 static void m_op_model(pks_config_t* c) { c->op.model = -1; }
+static void m_op_model_3(pks_config_t* c) { c->op.model = 3; }
+static void m_op_gamepad(pks_config_t* c) { c->op.model = PKS_OP_MODEL_GAMEPAD; }
+static void m_approach(pks_config_t* c) { c->op.gamepad_approach_m = -0.01; }
+static void m_approach_far(pks_config_t* c) { c->op.gamepad_approach_m = 10.5; }
+static void m_approach_nan(pks_config_t* c) { c->op.gamepad_approach_m = NAN; }
+static void m_switch_ratio(pks_config_t* c) { c->op.gamepad_switch_ratio = 0.5; }
+static void m_switch_ratio_inf(pks_config_t* c) { c->op.gamepad_switch_ratio = INFINITY; }
 static void m_bool(pks_config_t* c) { c->limit_output_accel = 2; }
 static void m_bool_nullspace(pks_config_t* c) { c->nullspace_within_limits = -1; }
 static void m_nan_period(pks_config_t* c) { c->period_s = NAN; }
@@ -302,6 +309,13 @@ static void test_init_errors(void** s) {
   assert_int_equal(init_with(m_algorithm), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_clamp), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_op_model), PKS_ERR_BAD_ENUM);
+  assert_int_equal(init_with(m_op_model_3), PKS_ERR_BAD_ENUM);
+  assert_int_equal(init_with(m_op_gamepad), PKS_OK);
+  assert_int_equal(init_with(m_approach), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_approach_far), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_approach_nan), PKS_ERR_NOT_FINITE);
+  assert_int_equal(init_with(m_switch_ratio), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_switch_ratio_inf), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_bool), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_bool_nullspace), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_nan_period), PKS_ERR_NOT_FINITE);
@@ -1093,6 +1107,39 @@ static void test_accel_limit_after_error(void** s) {
   for (j = 0; j < PKS_MAX_DOF; ++j) assert_true(fabs(out.qdot_rad_s[j]) <= dv * (1 + 1e-12));
 }
 
+/* The gamepad operator model through the C ABI: its defaults, and a purely linear command toward
+ * one of two goals (the goal model's test below, in one mode) moves the belief onto it while the
+ * controller runs (in the scalar rollout path: the lanes implement only the goal model). */
+static void test_gamepad_model(void** s) {
+  pks_config_t cfg;
+  pks_controller_t* c = NULL;
+  pks_pose_t g[2], tip;
+  double prob[PKS_MAX_GOALS];
+  int32_t n = -1;
+  int i;
+  pks_input_t in;
+  (void)s;
+  assert_int_equal(pks_config_default(&cfg, PKS_PRESET_PREDIKCS_SHORT, "fetch_gripper"), PKS_OK);
+  assert_int_equal(cfg.op.model, PKS_OP_MODEL_GOAL);
+  assert_true(cfg.op.gamepad_approach_m == 0.1 && cfg.op.gamepad_switch_ratio == 100.0);
+  cfg.op.model = PKS_OP_MODEL_GAMEPAD;
+  assert_int_equal(pks_init(g_a.mem, g_a.size, &cfg, &c), PKS_OK);
+  assert_int_equal(pks_fk(c, kPksHomeQ, &tip, NULL), PKS_OK);
+  g[0] = tip;
+  g[0].pos_m[1] += 0.5;
+  g[1] = tip;
+  g[1].pos_m[1] -= 0.5;
+  assert_int_equal(pks_set_goals(c, g, 2), PKS_OK);
+  for (i = 0; i < 20; ++i) {
+    in = pks_input_at(kPksHomeQ, 0.0, 0.1 * (i + 1));
+    in.twist_lin_m_s[1] = -0.1;
+    (void)step_ok(c, &in, 50);
+  }
+  assert_int_equal(pks_get_belief(c, prob, &n), PKS_OK);
+  assert_int_equal(n, 2);
+  assert_true(prob[1] > 0.9);
+}
+
 static void test_goals_and_belief(void** s) {
   pks_config_t cfg;
   pks_controller_t* c = make(PKS_PRESET_PREDIKCS_LONG, &cfg);
@@ -1315,6 +1362,7 @@ static void test_config_may_live_in_controller_memory(void** s) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_version),
+      cmocka_unit_test(test_gamepad_model),
       cmocka_unit_test(test_status_strings),
       cmocka_unit_test(test_sizes_and_profiles),
       cmocka_unit_test(test_robots_by_name),

@@ -2,6 +2,8 @@
 pks_add_test(NAME test_core_math SOURCES test_core_math.cpp LIBS pks_core)
 pks_add_test(NAME test_plant SOURCES test_plant.cpp LIBS pks_core)
 pks_add_test(NAME test_rng SOURCES test_rng.cpp LIBS pks_core)
+# The gamepad operator model: one mode at a time, pre-pose then goal, goal inference.
+pks_add_test(NAME test_operator_model SOURCES test_operator_model.cpp LIBS pks_core)
 
 # Link-symbol check of the no-allocation libraries, and a fixture proving the check can fail.
 add_library(pks_fixture_allocates STATIC fixture_allocates.cpp)

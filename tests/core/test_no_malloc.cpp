@@ -21,10 +21,12 @@ static void test_guard_detects_allocation(void** s) {
   assert_int_equal(pks_alloc_guard_disarm(), 2);
 }
 
-static void run_without_allocating(Preset preset, int cycles, bool sns = false) {
+static void run_without_allocating(Preset preset, int cycles, bool sns = false,
+                                   bool gamepad = false) {
   pks::Params p = pks::preset_params(preset);
   p.seed = 42;
   p.sns = p.sns || sns;  // the executor with every algorithm
+  if (gamepad) p.op_model = pks::OperatorModelKind::kGamepad;  // its scalar rollouts
   std::unique_ptr<Ctl> c(new Ctl());  // the test allocates the state; the library must not
   assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
   set_test_goals(c.get());
@@ -47,7 +49,8 @@ static void run_without_allocating(Preset preset, int cycles, bool sns = false) 
     q += 0.1 * out.qdot;
   }
   const size_t n = pks_alloc_guard_disarm();
-  std::printf("preset %d%s: %d cycles, %zu allocations\n", static_cast<int>(preset), sns ? " (sns)" : "", cycles, n);
+  std::printf("preset %d%s%s: %d cycles, %zu allocations\n", static_cast<int>(preset),
+              sns ? " (sns)" : "", gamepad ? " (gamepad model)" : "", cycles, n);
   assert_int_equal(n, 0);
 }
 
@@ -59,6 +62,10 @@ static void test_no_allocation(void** s) {
                         Preset::kServoLike};
   for (Preset p : all) run_without_allocating(p, p == Preset::kPrediKCT ? 500 : 3000);
   for (Preset p : all) run_without_allocating(p, p == Preset::kPrediKCT ? 200 : 1000, true);
+  // The gamepad operator model where an operator model runs (PrediKCT and PrediKCS).
+  const Preset searched[] = {Preset::kPrediKCT, Preset::kPrediKCSShort, Preset::kPrediKCSLong,
+                             Preset::kPrediKCSOnRobot};
+  for (Preset p : searched) run_without_allocating(p, p == Preset::kPrediKCT ? 200 : 1000, false, true);
 }
 
 int main(void) {

@@ -136,6 +136,59 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec_
   return res;
 }
 
+namespace {
+
+pks::Pose fk_pose(const pks_study::Vec7& q) {
+  pks::Pose p;
+  double rot[9];
+  fetch().fk(q.data(), p.p.data(), rot);
+  p.R = Eigen::Map<const pks::Mat3>(rot);
+  return p;
+}
+
+}  // namespace
+
+std::vector<pks_study::OperatorStep> operator_stream(const Recording& rec, const ReplayOptions& opt) {
+  std::vector<pks_study::OperatorStep> s;
+  for (size_t i = 0; i < rec.t.size(); ++i) {
+    pks_study::OperatorStep st;
+    st.t = rec.t[i];
+    st.pose = fk_pose(rec.q[i]);
+    st.u = rec.twist[i];
+    s.push_back(st);
+    const double next = i + 1 < rec.t.size() ? rec.t[i + 1] : rec.t[i] + opt.fresh_s;
+    if (next - rec.t[i] >= opt.fresh_s) {
+      st.t = rec.t[i] + opt.fresh_s;
+      st.u.setZero();
+      s.push_back(st);
+    }
+  }
+  return s;
+}
+
+std::vector<pks::Pose> hindsight_goals(const Recording& rec, double pause_s, int max_goals) {
+  struct Stop {
+    double pause;
+    size_t i;
+  };
+  std::vector<Stop> stops;
+  for (size_t i = 0; i + 1 < rec.t.size(); ++i)
+    if (rec.t[i + 1] - rec.t[i] >= pause_s) stops.push_back({rec.t[i + 1] - rec.t[i], i});
+  stops.push_back({HUGE_VAL, rec.t.size() - 1});
+  std::stable_sort(stops.begin(), stops.end(),
+                   [](const Stop& a, const Stop& b) { return a.pause > b.pause; });
+  std::vector<pks::Pose> goals;
+  for (const Stop& st : stops) {
+    if (static_cast<int>(goals.size()) >= max_goals) break;
+    const pks::Pose p = fk_pose(rec.q[st.i]);
+    bool near = false;
+    for (const pks::Pose& g : goals)
+      near = near || ((g.p - p.p).norm() < 0.05 && pks::rotation_angle(g.R, p.R) < 0.1);
+    if (!near) goals.push_back(p);
+  }
+  return goals;
+}
+
 ReplayResult measure_recorded(const Recording& rec, const ReplayOptions& opt) {
   const pks::RobotModel& robot = fetch();
   std::vector<pks_study::Sample> samples;

@@ -11,6 +11,7 @@
 
 #include "pks_study/controllers.hpp"
 #include "pks_study/metrics.hpp"
+#include "pks_study/prediction.hpp"
 
 namespace pks_replay {
 
@@ -49,5 +50,15 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec,
                     const ReplayOptions& opt);
 // The real robot's own trajectory, measured the same way (joint states at the record ticks).
 ReplayResult measure_recorded(const Recording& rec, const ReplayOptions& opt);
+
+// The operator's stream for the prediction measure (pks_study/prediction.hpp): one step per
+// message (pose = FK of the recorded joint state, tip gripper_link, the twist observed as the
+// controller observes every message), and a zero step opt.fresh_s after a message that is
+// followed by a pause.
+std::vector<pks_study::OperatorStep> operator_stream(const Recording& rec, const ReplayOptions& opt);
+// Goals in hindsight (the recordings carry none): the end-effector pose where the operator paused
+// for at least pause_s, and the last one; poses within 0.05 m and 0.1 rad of a kept one merged;
+// the longest pauses first, at most max_goals. The same goals for the goal and gamepad models.
+std::vector<pks::Pose> hindsight_goals(const Recording& rec, double pause_s, int max_goals);
 
 }  // namespace pks_replay

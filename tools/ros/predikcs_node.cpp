@@ -345,7 +345,8 @@ void Node::configure() {
   if (!um.empty()) {
     if (um == "goal") cfg_.op.model = PKS_OP_MODEL_GOAL;
     else if (um == "line") cfg_.op.model = PKS_OP_MODEL_LINE;
-    else param_fail(has("user_model") ? "user_model" : "op_model", "unknown operator model '" + um + "' (goal, line)");
+    else if (um == "gamepad") cfg_.op.model = PKS_OP_MODEL_GAMEPAD;
+    else param_fail(has("user_model") ? "user_model" : "op_model", "unknown operator model '" + um + "' (goal, line, gamepad)");
   }
 
   // The authors' voo_spec and reward_params (PrediKCS). Their tau counts decisions of their

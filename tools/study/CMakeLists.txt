@@ -14,6 +14,7 @@ add_library(pks_study STATIC
   src/ik.cpp
   src/ik_target.cpp
   src/sim.cpp
+  src/prediction.cpp
 )
 target_include_directories(pks_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The library itself, through its C ABI (src/core_adapter.cpp; pks_reward_parse for `weights`).

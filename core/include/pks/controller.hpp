@@ -84,8 +84,8 @@ class Controller {
                              p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
                              p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
                              p.reward.limit_zone, p.tree_reward.limit_zone, p.servo_cond_slowdown,
-                             p.servo_cond_halt, p.servo_limit_margin};
-    for (double x : nonneg)  // bound: 18
+                             p.servo_cond_halt, p.servo_limit_margin, p.gamepad_approach_m};
+    for (double x : nonneg)  // bound: 19
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
     const double unit[] = {p.w, p.gamma, p.tree_gamma};
     for (double x : unit)  // bound: 3
@@ -110,7 +110,9 @@ class Controller {
                                       p.servo_cond_slowdown < p.servo_cond_halt)))
       return CoreStatus::kInvalidParameter;
     if (p.plant_substep_s > p.dt || static_cast<int>(p.algorithm) < 0 ||
-        static_cast<int>(p.algorithm) > 4)
+        static_cast<int>(p.algorithm) > 4 || static_cast<int>(p.op_model) < 0 ||
+        static_cast<int>(p.op_model) > 2 || !(p.gamepad_switch_ratio >= 1.0) ||
+        !(p.gamepad_switch_ratio <= 1e6))
       return CoreStatus::kInvalidParameter;
     if (p.algorithm == Algorithm::kPrediKCS && !PrediKCS<Profile>::fits(p))
       return CoreStatus::kConfigExceedsProfile;

@@ -3,7 +3,11 @@
 //   kGoal  goal inference by softmax of the distance decrease (eqs. 18-20), belief reset on a
 //          gripper event, goal-directed sampled commands scaled to the last command's magnitude;
 //   kLine  the operator keeps the current twist, with per-component noise, linear and angular
-//          parts rescaled to the current norms (for when no goals are known).
+//          parts rescaled to the current norms (for when no goals are known);
+//   kGamepad  a gamepad operator (docs/algorithms.md, "The gamepad operator model"): one mode at a
+//          time (linear or angular), toward a pre-pose backed off along the goal's approach axis
+//          before the goal itself, at the speed last used in that mode; goal inference as eqs.
+//          18-20 with the distance to each goal's current waypoint.
 // State is small and fixed-size (MaxGoals goals); all randomness comes from the caller's Rng.
 #pragma once
 
@@ -25,6 +29,8 @@ class OperatorModel {
     min_speed_ = p.op_min_speed;
     goal_dt_ = p.goal_dt;
     line_noise_ = p.line_noise;
+    approach_m_ = p.gamepad_approach_m;
+    switch_ratio_ = p.gamepad_switch_ratio;
   }
 
   // Goals ------------------------------------------------------------------------------------
@@ -45,25 +51,44 @@ class OperatorModel {
   }
   // p(phi | xi_t), eq. 20.
   double goal_probability(int i) const { return prob_[i]; }
-  // Whether sampled commands are goal-directed (goal model with at least one goal).
-  bool uses_goals() const { return kind_ == OperatorModelKind::kGoal && n_goals_ > 0; }
+  // Whether sampled commands are goal-directed (goal or gamepad model with at least one goal).
+  bool uses_goals() const {
+    return (kind_ == OperatorModelKind::kGoal || kind_ == OperatorModelKind::kGamepad) &&
+           n_goals_ > 0;
+  }
+  // Whether the rollout lanes (pks/rollout_lanes.hpp, which implement the goal model's commands
+  // only) compute what sample_command() would: the goal model with at least one goal.
+  bool lanes_compatible() const { return kind_ == OperatorModelKind::kGoal && n_goals_ > 0; }
+  OperatorModelKind kind() const { return kind_; }
 
   // Observes one state-action pair: accumulates eq. 19 in the log domain and remembers the
   // magnitude of the last non-zero command (the quantity the original never assigned).
   // Cost: MaxGoals pose distances plus one exp per goal.
+  // The gamepad model also remembers the linear and the angular magnitudes apart and the mode of
+  // the last command, and measures R_H toward each goal's
+  // current waypoint (gamepad_waypoint) instead of the goal.
   void observe(const Pose& ee, const Vec6& u) {
     const double mag = u.norm();
     if (mag > 0.0) {
       last_speed_ = mag;
       last_twist_ = u;
+      const double nv = u.template head<3>().norm(), nw = u.template tail<3>().norm();
+      if (nv > 0.0) last_lin_speed_ = nv;
+      if (nw > 0.0) last_ang_speed_ = nw;
+      // A mixed twist (not a gamepad's) counts as its larger part by eq. 22's weights.
+      last_mode_ = kPoseDistanceLinearWeight * nv >= kPoseDistanceAngularWeight * nw ? kModeLinear
+                                                                                    : kModeAngular;
     }
     if (!(mag > 0.0) || n_goals_ == 0) return;  // a zero twist carries no information on goals
     const Pose after = apply_twist(ee, u, goal_dt_);
+    const bool gamepad = kind_ == OperatorModelKind::kGamepad;
     double r[MaxGoals];
     double rmax = -1e300;
     for (int i = 0; i < n_goals_; ++i) {  // bound: MaxGoals
-      // R_H = dist(s, phi) - dist(T(s, u, dt), phi)  (section 4.2.1)
-      r[i] = pose_sq_distance(ee, goals_[i]) - pose_sq_distance(after, goals_[i]);
+      // R_H = dist(s, phi) - dist(T(s, u, dt), phi)  (section 4.2.1); the gamepad model's phi is
+      // the goal's waypoint as seen from s (the pre-pose until s is on the approach).
+      const Pose w = gamepad ? gamepad_waypoint(ee, i) : goals_[i];
+      r[i] = pose_sq_distance(ee, w) - pose_sq_distance(after, w);
       rmax = r[i] > rmax ? r[i] : rmax;
     }
     double z = 0.0;
@@ -93,12 +118,87 @@ class OperatorModel {
     return n_goals_ - 1;
   }
 
+  // The gamepad model's speeds: the magnitude last used in each mode; a mode not used yet takes
+  // the other's converted by eq. 22's weights (2.67 rad per m), and both are floored at
+  // op_min_speed (0 when nothing was commanded yet).
+  double lin_speed() const {
+    const double v = last_lin_speed_ > 0.0 ? last_lin_speed_
+                                           : last_ang_speed_ * (kPoseDistanceAngularWeight /
+                                                                kPoseDistanceLinearWeight);
+    return v > min_speed_ ? v : min_speed_;
+  }
+  double ang_speed() const {
+    const double w = last_ang_speed_ > 0.0 ? last_ang_speed_
+                                           : last_lin_speed_ * (kPoseDistanceLinearWeight /
+                                                                kPoseDistanceAngularWeight);
+    return w > min_speed_ ? w : min_speed_;
+  }
+  // 0 linear, 1 angular, -1 before any command: the mode of the last observed command.
+  int last_mode() const { return last_mode_; }
+
+  // The gamepad model's waypoint for goal i seen from `ee`: the goal itself when `ee` is inside
+  // the approach cone (behind the goal along its approach axis a = R_goal x, at most
+  // kApproachConeTan off that axis per metre back), else the pre-pose p_goal - approach_m a with
+  // the goal's orientation. approach_m = 0: always the goal. Cost: ~20 flops.
+  Pose gamepad_waypoint(const Pose& ee, int i) const {
+    const Pose& g = goals_[i];
+    if (!(approach_m_ > 0.0)) return g;
+    const Vec3 a = g.R.col(0);
+    const Vec3 d = ee.p - g.p;
+    const double back = -d.dot(a);                   // metres behind the goal along a
+    const double off = (d + back * a).norm();        // metres off the approach axis
+    if (back > 0.0 && off <= kApproachConeTan * back) return g;
+    Pose w = g;
+    w.p -= approach_m_ * a;
+    return w;
+  }
+
+  // The gamepad model's mode at `ee` toward waypoint `w`: each mode's time to go is its error
+  // over its speed; the operator keeps the mode of its last command until the other's time to go
+  // exceeds gamepad_switch_ratio times its own (ratio 1: the larger time to go), and a mode with
+  // nothing left to do (below kReachedLin_m / kReachedAng_rad) gives way. Returns -1 when both
+  // are reached (the operator stops).
+  int gamepad_mode(const Pose& ee, const Pose& w, Vec6* ustar) const {
+    *ustar = twist_toward(ee, w);
+    const double ep = ustar->template head<3>().norm(), ea = ustar->template tail<3>().norm();
+    const bool need_p = ep > kReachedLin_m, need_a = ea > kReachedAng_rad;
+    if (!need_p && !need_a) return -1;
+    if (!need_p) return kModeAngular;
+    if (!need_a) return kModeLinear;
+    const double vs = lin_speed(), ws = ang_speed();
+    const double tp = vs > 0.0 ? ep / vs : ep, ta = ws > 0.0 ? ea / ws : ea;
+    if (last_mode_ == kModeLinear) return ta > switch_ratio_ * tp ? kModeAngular : kModeLinear;
+    if (last_mode_ == kModeAngular) return tp > switch_ratio_ * ta ? kModeLinear : kModeAngular;
+    return tp >= ta ? kModeLinear : kModeAngular;
+  }
+
   // Samples a command at end-effector pose `ee` (section 4.2.2 for the goal model). `goal` is
   // the rollout's goal from sample_goal() (ignored by the line model). `current` is the
   // operator's current twist (used by the line model; the goal model uses only its magnitude).
-  // Cost: one rotation log and 6 normals.
+  // Cost: one rotation log and 6 normals (gamepad: two rotation logs, 3 normals).
   Vec6 sample_command(const Pose& ee, int goal, Rng* rng) const {
     Vec6 u;
+    if (kind_ == OperatorModelKind::kGamepad && uses_goals() && goal >= 0) {
+      // One mode toward the waypoint, the goal model's noise on its three components, at the
+      // mode's speed but no further than the waypoint in goal_dt (the operator lets go there).
+      Vec6 ustar;
+      const int m = gamepad_mode(ee, gamepad_waypoint(ee, goal), &ustar);
+      u.setZero();
+      if (m < 0) return u;
+      const int off = m == kModeLinear ? 0 : 3;
+      double n = 0.0, e = 0.0;
+      for (int i = off; i < off + 3; ++i) {  // bound: 3 components
+        u(i) = ustar(i) + noise_frac_ * std::fabs(ustar(i)) * rng->normal();
+        n += u(i) * u(i);
+        e += ustar(i) * ustar(i);
+      }
+      n = std::sqrt(n);
+      double speed = m == kModeLinear ? lin_speed() : ang_speed();
+      const double reach = std::sqrt(e) / goal_dt_;
+      if (speed > reach) speed = reach;
+      if (n > 0.0) u *= speed / n;
+      return u;
+    }
     if (uses_goals() && goal >= 0) {
       const Vec6 ustar = twist_toward(ee, goals_[goal]);
       for (int i = 0; i < 6; ++i)  // bound: 6 components
@@ -124,7 +224,14 @@ class OperatorModel {
   void reset_commands() {
     last_speed_ = 0.0;
     last_twist_.setZero();
+    last_lin_speed_ = last_ang_speed_ = 0.0;
+    last_mode_ = -1;
   }
+
+  static constexpr int kModeLinear = 0, kModeAngular = 1;
+  // The gamepad model's approach cone (26.6 degrees half-angle) and what counts as reached.
+  static constexpr double kApproachConeTan = 0.5;
+  static constexpr double kReachedLin_m = 0.005, kReachedAng_rad = 0.01;
 
  private:
   void normalize() {
@@ -145,12 +252,15 @@ class OperatorModel {
 
   OperatorModelKind kind_ = OperatorModelKind::kGoal;
   double noise_frac_ = 0.1, min_speed_ = 0.0, goal_dt_ = 1.0, line_noise_ = 0.1;
+  double approach_m_ = 0.1, switch_ratio_ = 100.0;
   Pose goals_[MaxGoals];
   int n_goals_ = 0;
   double log_l_[MaxGoals] = {};
   double prob_[MaxGoals] = {};
   double last_speed_ = 0.0;
   Vec6 last_twist_ = Vec6::Zero();
+  double last_lin_speed_ = 0.0, last_ang_speed_ = 0.0;
+  int last_mode_ = -1;
 };
 
 }  // namespace pks

@@ -58,6 +58,7 @@ enum class ClampMode : int {
 enum class OperatorModelKind : int {
   kGoal = 0,  // section 4.2: goal inference and goal-directed commands
   kLine = 1,  // the operator keeps the current twist, with noise
+  kGamepad = 2,  // one mode (linear or angular) at a time, through a pre-pose before each goal
 };
 
 struct RewardWeights {
@@ -132,6 +133,12 @@ struct Params {
   double op_min_speed = 0.0;    // floor of the predicted command magnitude
   double goal_dt = 1.0;         // s, the twist is applied this long for goal inference (eq. 18)
   double line_noise = 0.1;      // per-component sigma of the line model
+  // Gamepad model (kGamepad; docs/algorithms.md, "The gamepad operator model"; defaults measured
+  // in docs/operator-models.md).
+  double gamepad_approach_m = 0.1;   // m, the pre-pose backs off this far along the goal's x axis
+  double gamepad_switch_ratio = 100.0; // leave the current mode when the other's time to go is
+                                       // above this multiple of its own (1: the larger of the
+                                       // two; 100: in effect, finish the mode first)
 
   // PrediKCT -----------------------------------------------------------------------------------
   int tree_depth = 4;

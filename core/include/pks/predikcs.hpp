@@ -615,7 +615,7 @@ class PrediKCS {
   bool lanes_usable() const {
     if constexpr (Profile::kRolloutLanes) {
       return p_.rollout_lanes && chain_->model()->fk_jacobian_lanes != nullptr &&
-             op_->uses_goals();
+             op_->lanes_compatible();
     } else {
       return false;
     }

@@ -68,11 +68,17 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "reward_manipulability") reward.manipulability = v;
     else if (k == "reward_joint_limit") reward.joint_limit = v;
     else if (k == "reward_limit_zone") reward.limit_zone_rad = v;
-    else if (k == "op_model") c->op.model = v != 0.0 ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
+    else if (k == "op_model") {
+      if (v != 0.0 && v != 1.0 && v != 2.0)
+        throw std::runtime_error("controller '" + s.label + "': op_model must be 0 (goal), 1 (line) or 2 (gamepad)");
+      c->op.model = v == 0.0 ? PKS_OP_MODEL_GOAL : v == 1.0 ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GAMEPAD;
+    }
     else if (k == "op_noise_frac") c->op.noise_frac = v;
     else if (k == "op_min_speed") c->op.min_speed = v;
     else if (k == "goal_dt") c->op.goal_dt_s = v;
     else if (k == "line_noise") c->op.line_noise = v;
+    else if (k == "gamepad_approach") c->op.gamepad_approach_m = v;
+    else if (k == "gamepad_switch_ratio") c->op.gamepad_switch_ratio = v;
     else if (k == "damping") c->damping = v;
     else if (k == "damping_max") c->damping_max = v;
     else if (k == "damping_m0") c->damping_manip_threshold = v;

@@ -3,6 +3,7 @@
 //
 //   pks-study --scenario FILE [--participants N] [--seed S] [--jobs J] --out DIR
 //             [--no-progress] [--no-report] [--check-ik]
+//             [--prediction [--prediction-approach M] [--prediction-switch-ratio R]]
 //
 // Runs every participant x task x controller, writes the raw results (trials.csv, bins.csv,
 // operators.csv, reachability.csv, run.json) into DIR, then runs pks-study-report (beside this
@@ -24,7 +25,8 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: pks-study --scenario FILE [--participants N] [--seed S] [--jobs J] --out DIR\n"
-               "                 [--no-progress] [--no-report] [--check-ik]\n");
+               "                 [--no-progress] [--no-report] [--check-ik]\n"
+               "                 [--prediction [--prediction-approach M] [--prediction-switch-ratio R]]\n");
 }
 
 std::string self_dir() {
@@ -62,6 +64,15 @@ int main(int argc, char** argv) {
     else if (a == "--no-progress") opt.progress = false;
     else if (a == "--no-report") report = false;
     else if (a == "--check-ik") check_only = true;
+    else if (a == "--prediction") opt.prediction = true;
+    else if (a == "--prediction-approach") {
+      opt.prediction = true;
+      opt.prediction_options.params.gamepad_approach_m = std::atof(value("--prediction-approach").c_str());
+    } else if (a == "--prediction-switch-ratio") {
+      opt.prediction = true;
+      opt.prediction_options.params.gamepad_switch_ratio =
+          std::atof(value("--prediction-switch-ratio").c_str());
+    }
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;

@@ -474,6 +474,7 @@ const std::vector<std::string>& controller_param_keys() {
       "alpha", "w", "k", "h", "tau", "dt", "gamma", "voo_tries", "voo_sigma_frac",
       "align_threshold", "best_hysteresis", "reward_distance", "reward_manipulability", "reward_joint_limit",
       "reward_limit_zone", "op_model", "op_noise_frac", "op_min_speed", "goal_dt", "line_noise",
+      "gamepad_approach", "gamepad_switch_ratio",
       "damping", "damping_max", "damping_m0", "gradient_gain", "nullspace_within_limits", "accel_limit",
       "limit_output_accel", "seed_offset", "sns", "sns_max_iterations", "servo_cond_slowdown",
       "servo_cond_halt", "servo_limit_margin",

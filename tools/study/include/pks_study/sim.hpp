@@ -11,6 +11,7 @@
 
 #include "pks_study/ik.hpp"
 #include "pks_study/metrics.hpp"
+#include "pks_study/prediction.hpp"
 #include "pks_study/operator.hpp"
 #include "pks_study/scenario.hpp"
 
@@ -47,6 +48,9 @@ struct TrialResult {
   // tests/study/study_golden.py). trials.csv's column trajectory.
   std::uint64_t trajectory = 0xcbf29ce484222325ULL;
   double wall_s = 0.0;
+  // --prediction: the operator models' prediction error on the analysed trajectory's operator
+  // stream (pks_study/prediction.hpp); empty otherwise.
+  PredictionSums prediction;
 };
 
 // Seeds: the operator's noise and the controller's generator depend on (seed, participant,
@@ -55,13 +59,18 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
                           const ControllerSpec& spec, std::uint64_t seed, int participant,
                           int attempt);
 TrialResult run_trial(const Scenario& sc, const OperatorParams& op, int task, int controller,
-                      std::uint64_t seed, int participant);
+                      std::uint64_t seed, int participant,
+                      const PredictionOptions* prediction = nullptr);
 
 struct StudyOptions {
   int participants = -1;  // -1: the scenario's
   std::uint64_t seed = 1;
   int jobs = 2;
   bool progress = true;
+  // --prediction: measure the operator models on every trial's operator stream and write
+  // prediction.md / prediction.csv (docs/operator-models.md). Does not change any trajectory.
+  bool prediction = false;
+  PredictionOptions prediction_options;
 };
 
 struct StudyResult {
