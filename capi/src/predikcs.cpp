@@ -306,12 +306,15 @@ pks::Params to_params(const pks_config_t& c) {
   p.pull_speed_max = c.predikcs.pull_speed_max_rad_s;
   p.rollout_executor = c.predikcs.rollout_executor != 0;
   reward_to(c.predikcs.reward, &p.reward);
-  p.op_model = c.op.model == PKS_OP_MODEL_LINE ? pks::OperatorModelKind::kLine
-                                               : pks::OperatorModelKind::kGoal;
+  p.op_model = c.op.model == PKS_OP_MODEL_LINE      ? pks::OperatorModelKind::kLine
+               : c.op.model == PKS_OP_MODEL_GAMEPAD ? pks::OperatorModelKind::kGamepad
+                                                    : pks::OperatorModelKind::kGoal;
   p.op_noise_frac = c.op.noise_frac;
   p.op_min_speed = c.op.min_speed;
   p.goal_dt = c.op.goal_dt_s;
   p.line_noise = c.op.line_noise;
+  p.gamepad_approach_m = c.op.gamepad_approach_m;
+  p.gamepad_switch_ratio = c.op.gamepad_switch_ratio;
   p.tree_depth = c.predikct.depth;
   p.branch_q = c.predikct.branch_q;
   p.branch_u = c.predikct.branch_u;
@@ -358,11 +361,15 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.rollout_executor = p.rollout_executor ? 1 : 0;
   c->predikcs.reserved1 = 0;
   reward_from(p.reward, &c->predikcs.reward);
-  c->op.model = p.op_model == pks::OperatorModelKind::kLine ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GOAL;
+  c->op.model = p.op_model == pks::OperatorModelKind::kLine      ? PKS_OP_MODEL_LINE
+                : p.op_model == pks::OperatorModelKind::kGamepad ? PKS_OP_MODEL_GAMEPAD
+                                                                 : PKS_OP_MODEL_GOAL;
   c->op.noise_frac = p.op_noise_frac;
   c->op.min_speed = p.op_min_speed;
   c->op.goal_dt_s = p.goal_dt;
   c->op.line_noise = p.line_noise;
+  c->op.gamepad_approach_m = p.gamepad_approach_m;
+  c->op.gamepad_switch_ratio = p.gamepad_switch_ratio;
   c->predikct.depth = p.tree_depth;
   c->predikct.branch_q = p.branch_q;
   c->predikct.branch_u = p.branch_u;
@@ -395,7 +402,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
 
   if (c.algorithm < PKS_ALGORITHM_MIN_NORM || c.algorithm > PKS_ALGORITHM_PREDIKCS ||
       (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
-      (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE) ||
+      (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE &&
+       c.op.model != PKS_OP_MODEL_GAMEPAD) ||
       (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
       (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
       (c.sns != 0 && c.sns != 1) ||
@@ -423,6 +431,8 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.op.min_speed, 0.0, 100.0},
       {c.op.goal_dt_s, 1e-3, 100.0},
       {c.op.line_noise, 0.0, 100.0},
+      {c.op.gamepad_approach_m, 0.0, 10.0},
+      {c.op.gamepad_switch_ratio, 1.0, 1e6},
       {c.predikcs.alpha, 0.0, 100.0},
       {c.predikcs.dt_s, 1e-3, 100.0},
       {c.predikcs.horizon_s, 0.0, 1000.0},
@@ -439,7 +449,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 33 fields
+  for (const Range& x : r)  // bound: 35 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -451,7 +461,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 33 fields
+  for (const Range& x : r)  // bound: 35 fields
     if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
   // Both servo thresholds or neither, slowdown in [1, halt).
   if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||

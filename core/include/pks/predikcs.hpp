@@ -645,11 +645,12 @@ class PrediKCS {
   // them, for a robot whose generated code has fk_jacobian_lanes.
   bool lanes_usable() const {
     if constexpr (Profile::kRolloutLanes) {
-      // The lanes compute the paper's law only (eq. 10 undamped away from singularities).
+      // The lanes compute the paper's law only (eq. 10 undamped away from singularities) and
+      // the goal model only.
       return p_.rollout_lanes && !p_.rollout_executor && !(p_.law_damping > 0.0) &&
              !(p_.pull_speed_max > 0.0) &&
              chain_->model()->fk_jacobian_lanes != nullptr &&
-             op_->uses_goals();
+             op_->lanes_compatible();
     } else {
       return false;
     }
