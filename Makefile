@@ -126,8 +126,16 @@ install: build
 demo: build
 	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --participants 4 --out $(BUILD)/demo
 
+# The study of docs/study.md (issue 15): 24 participants on the paper's scenario at 10 and 100 Hz
+# and on every held-out scenario, every controller (scenarios/study-*.scenario add the
+# executor's baselines and the recommended preset to each), then the real recordings.
+STUDY_SCENARIOS = fetch-paper fetch-paper-100hz heldout-mirrored heldout-novice
+STUDY_PARTICIPANTS ?= 24
 study: build
-	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --out $(BUILD)/study/fetch-paper
+	for s in $(STUDY_SCENARIOS); do \
+	  $(BUILD)/bin/pks-study --scenario scenarios/study-$$s.scenario --participants $(STUDY_PARTICIPANTS) \
+	    --jobs $(JOBS) --out $(BUILD)/study/$$s || exit 1; \
+	done
 	$(BUILD)/bin/pks-replay $(wildcard ../shared/data/fetch-teleop/*.bag) --out $(BUILD)/study/replay
 
 # Rewrites tests/study/golden/ (the study_golden test's checksums) from a short run of this

@@ -158,7 +158,12 @@ int main(int argc, char** argv) {
   popt.seed = opt.seed;
   if (!write_prediction(recs, opt, popt, goal_pause_s, out)) return 1;
   if (prediction_only) return 0;
-  const std::vector<pks_study::ControllerSpec> ctl = pks_study::default_controllers();
+  // The study's seven, the executor's baselines and the recommended preset (issue 15).
+  std::vector<pks_study::ControllerSpec> ctl = pks_study::default_controllers();
+  ctl.push_back({"min-norm-sns", "min-norm-sns", {}});
+  ctl.push_back({"damped-sns", "damped-sns", {}});
+  ctl.push_back({"servo-like", "servo-like", {}});
+  ctl.push_back({"predikcs", "predikcs", {}});
   const size_t nc = ctl.size();
   std::vector<pks_replay::ReplayResult> res(recs.size() * nc);
   std::atomic<size_t> next(0);

@@ -242,9 +242,13 @@ inline Params preset_params(Preset p) {
       out.sns = true;
       out.law_damping = 0.05;
       out.rollout_executor = true;
+      // Chosen on scenarios/tune-train-a and -b only (docs/study.md, "The recommended preset"):
+      out.op_model = OperatorModelKind::kGamepad;
+      out.pull_speed_max = 0.25;
+      out.reward.manipulability = 20.0;
       out.alpha = 1.0;
       out.best_hysteresis = 0.1;
-      out.best_confidence = 1.0;
+      out.best_confidence = 2.0;
       break;
   }
   return out;
