@@ -36,6 +36,8 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   // The task-space part of the law: J^+ u, with the damped baseline's own fixed damping.
   if (c.params().algorithm == Algorithm::kDamped)
     ev.P.factor(ev.J, c.params().damping * c.params().damping);
+  if (c.params().law_damping > 0.0)  // the recommended PrediKCS: its law is damped too
+    ev.P.factor(ev.J, c.params().law_damping * c.params().law_damping);
   const Vec6 want = ev.J * ev.P.solve(in.twist);
   return (ev.J * out.qdot - want).norm();
 }
@@ -76,7 +78,10 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
   if (preset == Preset::kPrediKCSShort || preset == Preset::kPrediKCSLong)
     assert_true(with_target > cycles / 2);
   assert_true(clean > cycles / 10);  // the leak bound was exercised, not vacuous
-  assert_true(worst_leak < 1e-9);
+  // The damped law's nullspace term, projected twice, leaks (lambda^2 (J J^T + lambda^2)^-1)^2 J z
+  // into the task: at most ~1e-5 m/s for lambda 0.05 away from the singularities (unflagged
+  // cycles); undamped, rounding only.
+  assert_true(worst_leak < (c->params().law_damping > 0.0 ? 1e-4 : 1e-9));
 }
 
 static void test_property_min_norm(void** s) { (void)s; property_run(Preset::kMinNorm, g_cycles, 11); }
@@ -96,6 +101,10 @@ static void test_property_predikcs_short(void** s) {
 static void test_property_predikcs_long(void** s) {
   (void)s;
   property_run(Preset::kPrediKCSLong, g_cycles, 16);
+}
+static void test_property_predikcs_recommended(void** s) {
+  (void)s;
+  property_run(Preset::kPrediKCS, g_cycles / 4, 17);  // scalar rollouts through the executor
 }
 
 // Same seed, inputs and step budgets: bit-identical outputs. A different seed differs.
@@ -117,7 +126,7 @@ static void test_determinism(void** s) {
   (void)s;
   const int cycles = 200;
   static double a[200 * N], b[200 * N], d[200 * N];
-  const Preset presets[] = {Preset::kPrediKCSLong, Preset::kPrediKCT};
+  const Preset presets[] = {Preset::kPrediKCSLong, Preset::kPrediKCT, Preset::kPrediKCS};
   for (Preset p : presets) {
     run_trace(p, 7, a, cycles);
     run_trace(p, 7, b, cycles);
@@ -130,10 +139,12 @@ static void test_determinism(void** s) {
 // Hysteresis on the best arm: counts target switches over a fixed closed loop. With a huge
 // margin the target changes only when the incumbent leaves the window; 0.1 switches less than
 // the paper's plain argmax (0), which switches often on noisy estimates.
-static int count_switches(double hysteresis, int cycles, int* unexplained = nullptr) {
+static int count_switches(double hysteresis, int cycles, int* unexplained = nullptr,
+                          double confidence = 0.0) {
   pks::Params p = pks::preset_params(Preset::kPrediKCSLong);
   p.seed = 5;
   p.best_hysteresis = hysteresis;
+  p.best_confidence = confidence;
   std::unique_ptr<Ctl> c(new Ctl());
   assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
   set_test_goals(c.get());
@@ -175,6 +186,56 @@ static void test_best_hysteresis(void** s) {
   // A huge margin: the target changes only when no arm with it is left in the window.
   assert_true(huge < some);
   assert_int_equal(unexplained, 0);
+}
+
+// Confidence-aware commitment: an arm displaces the incumbent only when better by z standard
+// errors. More confidence asked, fewer switches; with a huge z the target changes only when the
+// incumbent's arm has left the window (as with a huge hysteresis).
+static void test_best_confidence(void** s) {
+  (void)s;
+  const int cycles = 60;
+  const int plain = count_switches(0.0, cycles);
+  const int z1 = count_switches(0.0, cycles, nullptr, 1.0);
+  int unexplained = -1;
+  const int huge = count_switches(0.0, cycles, &unexplained, 1e6);
+  std::printf("target switches in %d cycles: confidence 0: %d, 1: %d, 1e6: %d (%d while the "
+              "incumbent's target was still in the window)\n", cycles, plain, z1, huge, unexplained);
+  assert_true(plain > 10);
+  assert_true(z1 < plain);
+  assert_true(huge <= z1);
+  assert_int_equal(unexplained, 0);
+}
+
+// The recommended preset's rollouts run through the executor, one at a time: no lane batch, and
+// where no box binds (a small twist far from the limits) the executor's law is eq. 10's damped
+// law with the twice-projected nullspace term: the same values as without the executor, up to
+// the order of the floating-point operations.
+static void test_rollouts_through_executor(void** s) {
+  (void)s;
+  Vec q;
+  q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
+  Vec6 u;
+  u << 0.02, 0.0, -0.01, 0, 0, 0;
+  double values[2];
+  for (int e = 0; e < 2; ++e) {
+    pks::Params p = pks::preset_params(Preset::kPrediKCS);
+    p.seed = 3;
+    p.rollout_executor = e == 1;
+    p.pull_speed_max = 0.05;  // far from every velocity box
+    std::unique_ptr<Ctl> c(new Ctl());
+    assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
+    set_test_goals(c.get());
+    StepOutput<N> out;
+    for (int i = 0; i < 5; ++i) c->step(input(q, u, 0.1 * (i + 1)), steps(3000), &out);
+    assert_int_equal(c->predikcs().stats().lane_batches, 0);
+    Vec target = q;
+    target(2) += 0.3;
+    pks::Rng r(11);
+    values[e] = c->predikcs().evaluate_target(target, 7, &r);
+  }
+  std::printf("value without / with the executor: %.12g / %.12g\n", values[0], values[1]);
+  assert_true(std::isfinite(values[0]));
+  assert_true(std::fabs(values[0] - values[1]) <= 1e-9 * (1.0 + std::fabs(values[0])));
 }
 
 // The Voronoi scan's fast distance is Chain::difference(a, b).squaredNorm() bit for bit,
@@ -412,12 +473,15 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_nullspace_scaling),
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_best_hysteresis),
+      cmocka_unit_test(test_best_confidence),
+      cmocka_unit_test(test_rollouts_through_executor),
       cmocka_unit_test(test_voronoi_distance_exact),
       cmocka_unit_test(test_property_min_norm),
       cmocka_unit_test(test_property_damped),
       cmocka_unit_test(test_property_gradient),
       cmocka_unit_test(test_property_predikcs_short),
       cmocka_unit_test(test_property_predikcs_long),
+      cmocka_unit_test(test_property_predikcs_recommended),
       cmocka_unit_test(test_property_predikct),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

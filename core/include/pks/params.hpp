@@ -240,15 +240,15 @@ inline Params preset_params(Preset p) {
       out.algorithm = Algorithm::kPrediKCS;
       out.dt = 1.0; out.h = 11.0; out.tau = 3.0; out.w = 0.5;
       out.sns = true;
-      out.law_damping = 0.05;
       out.rollout_executor = true;
       // Chosen on scenarios/tune-train-a and -b only (docs/study.md, "The recommended preset"):
+      out.law_damping = 0.03;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
-      out.reward.manipulability = 20.0;
+      out.reward.manipulability = 10.0;
       out.alpha = 1.0;
       out.best_hysteresis = 0.1;
-      out.best_confidence = 2.0;
+      out.best_confidence = 1.0;
       break;
   }
   return out;
