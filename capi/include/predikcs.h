@@ -350,6 +350,8 @@ typedef struct pks_predikcs_config_t {
                               0 = the manipulability rule of damping_max / damping_manip_threshold */
   double pull_speed_max_rad_s; /* not in the paper: > 0 caps the nullspace pull alpha (q* - q)
                               at this largest joint speed (direction kept), [0, 100]; 0 = no cap */
+  double pull_accel_share; /* not in the paper: > 0 lets the nullspace term change per cycle by at
+                              most this share of accel_limit * period per joint, [0, 1]; 0 = off */
   int32_t rollout_executor; /* 0/1: the rollouts step the executor (Saturation in the Null Space
                               within each rollout step's velocity, position and acceleration
                               boxes) instead of eq. 10 and the clamp; 1 only in PKS_PRESET_PREDIKCS */

@@ -304,6 +304,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.best_confidence = c.predikcs.best_confidence;
   p.law_damping = c.predikcs.law_damping;
   p.pull_speed_max = c.predikcs.pull_speed_max_rad_s;
+  p.pull_accel_share = c.predikcs.pull_accel_share;
   p.rollout_executor = c.predikcs.rollout_executor != 0;
   reward_to(c.predikcs.reward, &p.reward);
   p.op_model = c.op.model == PKS_OP_MODEL_LINE      ? pks::OperatorModelKind::kLine
@@ -358,6 +359,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.best_confidence = p.best_confidence;
   c->predikcs.law_damping = p.law_damping;
   c->predikcs.pull_speed_max_rad_s = p.pull_speed_max;
+  c->predikcs.pull_accel_share = p.pull_accel_share;
   c->predikcs.rollout_executor = p.rollout_executor ? 1 : 0;
   c->predikcs.reserved1 = 0;
   reward_from(p.reward, &c->predikcs.reward);
@@ -445,11 +447,12 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       {c.predikcs.best_confidence, 0.0, 100.0},
       {c.predikcs.law_damping, 0.0, 10.0},
       {c.predikcs.pull_speed_max_rad_s, 0.0, 100.0},
+      {c.predikcs.pull_accel_share, 0.0, 1.0},
       {c.predikct.window_s, 1e-3, 100.0},
       {c.predikct.gamma, 0.0, 1.0},
       {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
   };
-  for (const Range& x : r)  // bound: 35 fields
+  for (const Range& x : r)  // bound: 36 fields
     if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
   if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
     return PKS_ERR_NOT_FINITE;
@@ -461,7 +464,7 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 35 fields
+  for (const Range& x : r)  // bound: 36 fields
     if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
   // Both servo thresholds or neither, slowdown in [1, halt).
   if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||

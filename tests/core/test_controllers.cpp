@@ -17,8 +17,14 @@ using namespace pks_test;
 
 static long g_cycles = 100000;
 
-// Checks every guarantee of one output; returns the worst nullspace leak |J qdot - J J^+ u|.
-static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutput<N>& out) {
+// Checks every guarantee of one output; returns the nullspace leak |J qdot - J J^+ u| as a
+// fraction of its bound.
+// With the executor (sns), the leak is measured only where no box binds (every joint strictly
+// inside its velocity, position and acceleration box, the twist not scaled): elsewhere the
+// executor holds joints and the law's J^+ u is not what it must produce. `prev` is the last
+// output (the acceleration box's centre).
+static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutput<N>& out,
+                           const Vec& prev = Vec::Zero()) {
   const Chain<N>& ch = c.chain();
   for (int j = 0; j < N; ++j) {
     assert_true(std::isfinite(out.qdot(j)));
@@ -31,6 +37,16 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   const std::uint32_t unclean = kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist |
                                 kFlagAccelLimited | kFlagOutsideLimits;
   if (out.flags & unclean) return 0.0;
+  if (c.params().sns) {
+    if (out.task_scale < 1.0 || (out.flags & (kFlagTwistScaled | kFlagNullspaceScaled))) return 0.0;
+    const double T = c.params().period_s, dv = c.params().accel_limit * T, m = 1e-9;
+    for (int j = 0; j < N; ++j) {
+      const double v = out.qdot(j);
+      if (std::fabs(v) >= ch.velocity()[j] - m || std::fabs(v - prev(j)) >= dv - m) return 0.0;
+      if (ch.bounded(j) && (in.q(j) + v * T >= ch.upper()[j] - m || in.q(j) + v * T <= ch.lower()[j] + m))
+        return 0.0;
+    }
+  }
   ChainEval<N> ev;
   ch.evaluate(in.q, 0.0, 0.0, &ev);
   // The task-space part of the law: J^+ u, with the damped baseline's own fixed damping.
@@ -39,7 +55,15 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   if (c.params().law_damping > 0.0)  // the recommended PrediKCS: its law is damped too
     ev.P.factor(ev.J, c.params().law_damping * c.params().law_damping);
   const Vec6 want = ev.J * ev.P.solve(in.twist);
-  return (ev.J * out.qdot - want).norm();
+  // The bound: rounding (1e-9) for an exact projection; with the damped law (law_damping
+  // lambda) its twice-projected nullspace term leaks (lambda^2 (J J^T + lambda^2 I)^-1)^2 J z,
+  // whose norm is at most max_sigma sigma (lambda^2 / (sigma^2 + lambda^2))^2 |z| =
+  // (3 sqrt(3) / 16) lambda |z| (at sigma = lambda / sqrt(3)), z the capped pull.
+  double bound = 1e-9;
+  const double lam = c.params().law_damping;
+  if (lam > 0.0 && !(out.flags & kFlagNoTarget))
+    bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * c.predikcs().pull(out.target, in.q).norm();
+  return (ev.J * out.qdot - want).norm() / bound;  // must stay below 1
 }
 
 static void property_run(Preset preset, long cycles, std::uint64_t seed) {
@@ -53,6 +77,7 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
   long clean = 0, with_target = 0;
   double now = 0.0;
   Vec q = g.q_within_limits();
+  Vec prev = Vec::Zero();
   for (long i = 0; i < cycles; ++i) {
     // Runs of 50 coherent cycles (the state follows the output, so the search window's
     // alignment holds and nullspace targets are in use), each from a fresh random state.
@@ -66,22 +91,20 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
     StepOutput<N> out;
     c->step(in, steps(static_cast<std::int64_t>(g.u(0, 400))), &out);
     if (!(out.flags & kFlagNoTarget) && (out.target - q).squaredNorm() > 0.0) ++with_target;
-    const double leak = check_output(*c, in, out);
+    const double leak = check_output(*c, in, out, prev);
+    prev = out.qdot;
     if (!(out.flags & (kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist))) ++clean;
     worst_leak = leak > worst_leak ? leak : worst_leak;
     if (in.twist.squaredNorm() == 0.0 && !(out.flags & kFlagStale))
       assert_true(out.qdot.squaredNorm() == 0.0);  // no nullspace drift when the operator stops
     q = q + out.qdot * c->params().period_s;
   }
-  std::printf("  clean outputs %ld, with a nullspace target %ld, worst nullspace twist leak %.3g\n",
+  std::printf("  clean outputs %ld, with a nullspace target %ld, worst nullspace twist leak / its bound %.3g\n",
               clean, with_target, worst_leak);
   if (preset == Preset::kPrediKCSShort || preset == Preset::kPrediKCSLong)
     assert_true(with_target > cycles / 2);
   assert_true(clean > cycles / 10);  // the leak bound was exercised, not vacuous
-  // The damped law's nullspace term, projected twice, leaks (lambda^2 (J J^T + lambda^2)^-1)^2 J z
-  // into the task: at most ~1e-5 m/s for lambda 0.05 away from the singularities (unflagged
-  // cycles); undamped, rounding only.
-  assert_true(worst_leak < (c->params().law_damping > 0.0 ? 1e-4 : 1e-9));
+  assert_true(worst_leak < 1.0);  // every leak within its bound (check_output)
 }
 
 static void test_property_min_norm(void** s) { (void)s; property_run(Preset::kMinNorm, g_cycles, 11); }
@@ -215,13 +238,15 @@ static void test_rollouts_through_executor(void** s) {
   Vec q;
   q << 0, -1.0, 0, 0.95, 0, 1.06, 0;
   Vec6 u;
-  u << 0.02, 0.0, -0.01, 0, 0, 0;
+  u << 0.01, 0.0, -0.005, 0, 0, 0;
   double values[2];
   for (int e = 0; e < 2; ++e) {
     pks::Params p = pks::preset_params(Preset::kPrediKCS);
     p.seed = 3;
     p.rollout_executor = e == 1;
     p.pull_speed_max = 0.05;  // far from every velocity box
+    p.h = 1.0;                // three rollout steps: far from every position box
+    p.tau = 0.5;
     std::unique_ptr<Ctl> c(new Ctl());
     assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
     set_test_goals(c.get());

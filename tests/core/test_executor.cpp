@@ -469,6 +469,8 @@ static void test_presets(void** s) {
     assert_true(p.rollout_executor == recommended);
     assert_true((p.law_damping > 0.0) == recommended);
     assert_true((p.best_confidence > 0.0) == recommended);
+    assert_true((p.pull_speed_max > 0.0) == recommended);
+    assert_true((p.pull_accel_share > 0.0) == recommended);
     assert_true((p.servo_cond_halt > 0.0) == (i == static_cast<int>(Preset::kServoLike)));
     if (!new_one) assert_true(p.servo_limit_margin == 0.0 && p.damping_max == 0.05);
   }

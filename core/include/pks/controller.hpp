@@ -88,8 +88,8 @@ class Controller {
                              p.pull_speed_max, p.gamepad_approach_m};
     for (double x : nonneg)  // bound: 22
       if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
-    const double unit[] = {p.w, p.gamma, p.tree_gamma};
-    for (double x : unit)  // bound: 3
+    const double unit[] = {p.w, p.gamma, p.tree_gamma, p.pull_accel_share};
+    for (double x : unit)  // bound: 4
       if (!(x >= 0.0 && x <= 1.0)) return CoreStatus::kInvalidParameter;
     const double any[] = {p.reward.distance, p.reward.manipulability, p.reward.joint_limit,
                           p.reward.acceleration, p.tree_reward.distance,
@@ -133,6 +133,7 @@ class Controller {
     op_.reset_commands();
     configure_algorithms();
     last_qdot_.setZero();
+    last_null_.setZero();
     return CoreStatus::kOk;
   }
 
@@ -183,6 +184,7 @@ class Controller {
 
     Vec qdot;
     out->target = in.q;
+    if (stale || zero) last_null_.setZero();
     if (stale) {
       out->flags |= kFlagStale;
       // Ramp to rest within the acceleration limit, nullspace motion included.
@@ -204,11 +206,13 @@ class Controller {
       }
       Vec task, null;
       fast_path(*law_in, ev, out, &task, &null);
+      if (p_.pull_accel_share > 0.0) limit_null_change(ev, &null);
       if (p_.sns) {
-        execute(box, ev, law_in->twist, task, null, out, &qdot);
+        last_null_ = execute(box, ev, law_in->twist, task, null, out, &qdot) * null;
       } else {
         const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
         qdot = task + s * null;
+        last_null_ = s * null;
       }
       if (servo < 1.0) {
         out->task_scale *= servo;
@@ -252,6 +256,7 @@ class Controller {
     op_.reset_commands();
     op_.reset_belief();
     last_qdot_.setZero();
+    last_null_.setZero();
   }
 
  private:
@@ -316,14 +321,27 @@ class Controller {
   // safety box alone for a joint where that is empty; each widened to reach 0 when no scale
   // fits them).
   // The law's damping is the one its task part used (the cycle's, or the damped baseline's).
-  void execute(const Boxes& box, const ChainEval<N>& ev, const Vec6& u, const Vec& task,
-               const Vec& null, StepOutput<N>* out, Vec* qdot) {
+  // Returns the share of the nullspace term kept.
+  double execute(const Boxes& box, const ChainEval<N>& ev, const Vec6& u, const Vec& task,
+                 const Vec& null, StepOutput<N>* out, Vec* qdot) {
     const ExecutorResult r =
         execute_in_boxes<N>(ev.P, u, task, null, box.lo, box.hi, last_qdot_,
                             p_.accel_limit * p_.period_s, p_.sns_max_iterations, &exec_, qdot);
     out->task_scale = r.scale;
     if (r.scale < 1.0) out->flags |= kFlagTwistScaled;
     if (r.null_scale < 1.0) out->flags |= kFlagNullspaceScaled;
+    return r.null_scale;
+  }
+
+  // pull_accel_share > 0: the nullspace term moves from last cycle's (projected into this
+  // cycle's nullspace) by at most that share of the acceleration box per joint, the change's
+  // direction kept (both ends are in the nullspace, so the result is too). O(N) and two solves.
+  void limit_null_change(const ChainEval<N>& ev, Vec* null) const {
+    const Vec prev = ev.P.project_nullspace(last_null_, kcs_.nullspace_passes());
+    const Vec d = *null - prev;
+    const double big = d.cwiseAbs().maxCoeff();
+    const double lim = p_.pull_accel_share * p_.accel_limit * p_.period_s;
+    if (big > lim) *null = prev + (lim / big) * d;
   }
 
   // MoveIt Servo's documented singularity rule (servo_cond_* > 0): with the condition number
@@ -445,6 +463,7 @@ class Controller {
   PrediKCS<Profile> kcs_;
   PrediKCT<Profile> kct_;
   Vec last_qdot_ = Vec::Zero();
+  Vec last_null_ = Vec::Zero();  // last cycle's executed nullspace term (limit_null_change)
   ChainEval<N> ev_;  // step()'s scratch: the cycle's pose, Jacobian and factorization
   ExecutorScratch<N> exec_;  // the executor's and the servo rules' factorization
 };

@@ -429,6 +429,34 @@ ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const 
     r.scale = 0.0;
     r.null_scale = 0.0;
   }
+  // A nullspace term that the acceleration boxes cannot take away in one period (the arm is
+  // moving in the nullspace faster than it may brake): the task part alone does not fit them,
+  // and the attempt above scaled the twist or left them. Keep the whole nullspace term and fit
+  // the task in the boxes shifted by it (still inside the safety boxes); take that when it
+  // scales the twist less. Cost: one more sns_execute, only when the twist was scaled.
+  if (r.scale < 1.0 && null.cwiseAbs().maxCoeff() > 0.0) {
+    double sl[N], sh[N];
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      const double alo = last(j) - dv, ahi = last(j) + dv;
+      const double l = safe_lo[j] > alo ? safe_lo[j] : alo, h = safe_hi[j] < ahi ? safe_hi[j] : ahi;
+      sl[j] = (l <= h ? l : safe_lo[j]) - null(j);
+      sh[j] = (l <= h ? h : safe_hi[j]) - null(j);
+    }
+    VecN<N> q2;
+    ExecutorResult r2 =
+        sns_execute<N>(P, u, task, VecN<N>::Zero(), sl, sh, max_iterations, scratch, &q2);
+    if (r2.feasible && r2.scale > r.scale) {
+      q2 += null;
+      bool inside = true;
+      for (int j = 0; j < N; ++j)  // bound: N joints
+        inside = inside && q2(j) >= safe_lo[j] && q2(j) <= safe_hi[j];
+      if (inside) {
+        *qdot = q2;
+        r2.null_scale = 1.0;
+        r = r2;
+      }
+    }
+  }
   return r;
 }
 

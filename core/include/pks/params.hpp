@@ -144,6 +144,11 @@ struct Params {
   // is scaled down, direction kept (PrediKCS::pull). A fast nullspace motion that the
   // acceleration-limited joints follow each at its own pace leaves the nullspace meanwhile.
   double pull_speed_max = 0.0;
+  // The share of the fast path's acceleration box (accel_limit * period) by which the nullspace
+  // term may change from one cycle to the next (0 = no limit; Controller::limit_null_change):
+  // the rest stays for the task. Without it, at 100 Hz (0.04 rad/s per cycle) a new target's
+  // pull cannot turn the last one around within the box, and the executor scales the twist.
+  double pull_accel_share = 0.0;
   RewardWeights reward = {};
 
   // Operator model -----------------------------------------------------------------------------
@@ -245,6 +250,7 @@ inline Params preset_params(Preset p) {
       out.law_damping = 0.03;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
+      out.pull_accel_share = 0.25;
       out.reward.manipulability = 10.0;
       out.alpha = 1.0;
       out.best_hysteresis = 0.1;

@@ -68,6 +68,7 @@ void apply(const ControllerSpec& s, pks_config_t* c) {
     else if (k == "best_confidence") c->predikcs.best_confidence = v;
     else if (k == "law_damping") c->predikcs.law_damping = v;
     else if (k == "pull_speed_max") c->predikcs.pull_speed_max_rad_s = v;
+    else if (k == "pull_accel_share") c->predikcs.pull_accel_share = v;
     else if (k == "rollout_executor") c->predikcs.rollout_executor = v != 0.0 ? 1 : 0;
     else if (k == "reward_distance") reward.distance = v;
     else if (k == "reward_manipulability") reward.manipulability = v;

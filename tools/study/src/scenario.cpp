@@ -479,7 +479,7 @@ const std::vector<std::string>& controller_param_keys() {
       "damping", "damping_max", "damping_m0", "gradient_gain", "nullspace_within_limits", "accel_limit",
       "limit_output_accel", "seed_offset", "sns", "sns_max_iterations", "servo_cond_slowdown",
       "servo_cond_halt", "servo_limit_margin", "best_confidence", "law_damping", "rollout_executor",
-      "pull_speed_max",
+      "pull_speed_max", "pull_accel_share",
       // the study's own
       "budget_steps",
       // the IK-target controller (tools/study/src/ik_target.cpp)
