@@ -68,8 +68,11 @@ endif()
 # The fuzz build instruments every library for coverage, so that libFuzzer sees the paths inside
 # the code under test, not only those of the harness (which pks_add_fuzzer links with -fsanitize=fuzzer).
 set(PKS_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs as a CTest test (make fuzz FUZZ_SECONDS=N)")
+set(PKS_FUZZ_RUNS 0 CACHE STRING
+    "Executions after which each fuzzer stops before its seconds are up (0: none; make fuzz FUZZ_RUNS=N)")
 if(PKS_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_options(-fsanitize=fuzzer-no-link
+                      -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/cmake/fuzz-coverage-ignore.txt)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -7,7 +7,8 @@
 #                make study-golden rewrites the golden test's checksums (tests/study/golden/)
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
-#   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60)
+#   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
+#                or until FUZZ_RUNS executions each if that comes first (docs/testing.md)
 #   make install the C ABI (header, static library, CMake package, pkg-config) into PREFIX
 #   make can-test  the CAN tests (protocol, link, SocketCAN on a real kernel's vcan: this host's,
 #                or a Debian kernel under qemu); part of make test
@@ -24,6 +25,7 @@ ASAN_BUILD ?= build/asan
 # Not build/fuzz: that is the release tree's binary folder for the fuzz/ sources.
 FUZZ_BUILD ?= build/clang-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?= 0
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
@@ -77,7 +79,7 @@ $(FUZZ_BUILD)/CMakeCache.txt:
 # over a working copy of its committed seed corpus, and prints executions and exec/s.
 fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	@tools/deps.sh test
-	cmake -S . -B $(FUZZ_BUILD) -DPKS_FUZZ_SECONDS=$(FUZZ_SECONDS) > /dev/null
+	cmake -S . -B $(FUZZ_BUILD) -DPKS_FUZZ_SECONDS=$(FUZZ_SECONDS) -DPKS_FUZZ_RUNS=$(FUZZ_RUNS) > /dev/null
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pks_fuzzers
 	cd $(FUZZ_BUILD) || exit 1; rc=0; ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 		ctest --output-on-failure -V -L fuzz > fuzz.log 2>&1 || rc=$$?; \
@@ -85,7 +87,7 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 		[ $$rc -eq 0 ] || { tail -50 fuzz.log; echo "make fuzz: failed, full log in $(FUZZ_BUILD)/fuzz.log"; exit 1; }
 
 test-fuzz:
-	$(MAKE) fuzz FUZZ_SECONDS=60
+	$(MAKE) fuzz FUZZ_SECONDS=60 FUZZ_RUNS=0
 
 test: test-release test-asan test-fuzz
 	@echo "make test: all test suites passed"

@@ -5,7 +5,8 @@
 # build (PKS_FUZZ=ON, compiler clang; the Makefile's `make fuzz` and `make test` make that build
 # in build/clang-fuzz). It is registered with CTest (label `fuzz`) to run for SECONDS (default 60) over
 # a copy of its committed seed corpus, so the committed corpus is never written to.
-# `make fuzz FUZZ_SECONDS=N` runs every harness for N seconds.
+# `make fuzz FUZZ_SECONDS=N` runs every harness for N seconds; FUZZ_RUNS=M (PKS_FUZZ_RUNS) stops
+# each after M executions if that comes first.
 function(pks_add_fuzzer)
   cmake_parse_arguments(F "" "NAME;CORPUS;SECONDS" "SOURCES;LIBS" ${ARGN})
   if(NOT PKS_FUZZ)
@@ -22,7 +23,7 @@ function(pks_add_fuzzer)
   set(_work ${CMAKE_BINARY_DIR}/fuzz-corpus/${F_NAME})
   add_test(NAME ${F_NAME}
            COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${F_NAME}> -DSEED_CORPUS=${F_CORPUS}
-                   -DWORK=${_work} -DSECONDS=${F_SECONDS}
+                   -DWORK=${_work} -DSECONDS=${F_SECONDS} -DRUNS=${PKS_FUZZ_RUNS}
                    -P ${CMAKE_SOURCE_DIR}/cmake/RunFuzzer.cmake)
   math(EXPR _timeout "${F_SECONDS} + 120")
   set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT ${_timeout} RUN_SERIAL TRUE)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-# Runs one libFuzzer harness for SECONDS over a working copy of SEED_CORPUS (cmake -P script).
+# Runs one libFuzzer harness for SECONDS (or RUNS executions, if given and reached first) over a
+# working copy of SEED_CORPUS (cmake -P script).
 # Fails on any crash, sanitizer report or leak; prints libFuzzer's final statistics, which
 # include the number of executions and executions per second.
 #
@@ -47,7 +48,11 @@ if(_rnd_bits GREATER 28)
 endif()
 
 math(EXPR _limit "${SECONDS} + 60")
-execute_process(COMMAND ${_prefix} ${FUZZER} -max_total_time=${SECONDS} -print_final_stats=1
+set(_runs)
+if(RUNS GREATER 0)  # a campaign of a number of executions, SECONDS its upper bound
+  set(_runs -runs=${RUNS})
+endif()
+execute_process(COMMAND ${_prefix} ${FUZZER} -max_total_time=${SECONDS} ${_runs} -print_final_stats=1
                         -artifact_prefix=${WORK}/ ${WORK}
                 RESULT_VARIABLE rc TIMEOUT ${_limit})
 if(NOT rc EQUAL 0)

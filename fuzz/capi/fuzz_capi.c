@@ -114,12 +114,75 @@ static void note(model_t* m, pks_status_t st) {
   if (st != PKS_OK) ++m->errors;
 }
 
+/* One joint's position for a step, in one of the executor's interesting places. */
+static double step_q(const model_t* m, int j, uint8_t mode, pks_fuzz_src_t* s) {
+  const pks_joint_limits_t* l = &m->info.limits[j];
+  const double margin = m->cfg.q_margin_rad;
+  const double u = fz_u8(s) / 255.0;
+  if (m->info.joint_type[j] == PKS_JOINT_CONTINUOUS)
+    return mode == 0 ? fz_num(s, -10.0, 10.0) : (mode == 4 ? 0.0 : m->q[j]);
+  switch (mode) {
+    case 0: /* anywhere, outside the margin too */
+      return fz_num(s, l->lower - 0.7, l->upper + 0.7);
+    case 1: /* exactly on a limit */
+      return u < 0.5 ? l->lower : l->upper;
+    case 2: /* past a limit, within the margin (accepted, PKS_FLAG_OUTSIDE_LIMITS) */
+      return u < 0.5 ? l->lower - margin * (1.0 - u) : l->upper + margin * u;
+    case 3: /* just beyond the margin (PKS_ERR_JOINT_OUT_OF_RANGE) */
+      return u < 0.5 ? l->lower - margin - 1e-9 - u : l->upper + margin + 1e-9 + (u - 0.5);
+    case 4: { /* near-singular: every joint near zero, the flexes (elbow and wrist straight on
+               * Fetch, upright on the Kinova) exactly zero */
+      const char* name = m->info.joint_name[j];
+      const double q = (name != NULL && strstr(name, "flex") != NULL) || u < 0.25
+                           ? 0.0
+                           : (u - 0.5) * 1e-3 * (fz_u8(s) & 1 ? 1.0 : 1e-6);
+      return q < l->lower ? l->lower : (q > l->upper ? l->upper : q);
+    }
+    default: /* where the plant is, or within 1e-12 of a limit */
+      return u < 0.125 ? l->lower + 1e-12 : (u > 0.875 ? l->upper - 1e-12 : m->q[j]);
+  }
+}
+
+/* A twist: random, zero, exactly at or just over the configured norm, denormal, huge. */
+static void step_twist(const model_t* m, double* v, double vmax, uint8_t mode, pks_fuzz_src_t* s) {
+  double n;
+  int k;
+  for (k = 0; k < 3; ++k) v[k] = fz_num(s, -1.0, 1.0);
+  n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  (void)m;
+  switch (mode) {
+    case 0:
+    case 1:
+    case 2: /* the old range, random direction and size */
+      for (k = 0; k < 3; ++k) v[k] *= 0.5 * (vmax < 1.0 ? vmax : 1.0);
+      return;
+    case 3: /* zero */
+      v[0] = v[1] = v[2] = 0.0;
+      return;
+    case 4: /* at the limit (within rounding) */
+    case 5: /* a hair over it: PKS_ERR_OUT_OF_RANGE unless rounding says otherwise */
+      if (!(n > 1e-6 && isfinite(n))) v[0] = 1.0, v[1] = v[2] = 0.0, n = 1.0;
+      for (k = 0; k < 3; ++k) v[k] = v[k] / n * vmax * (mode == 4 ? 1.0 - 1e-12 : 1.0 + 1e-9);
+      return;
+    case 6: /* denormal */
+      for (k = 0; k < 3; ++k) v[k] = (fz_u8(s) & 1 ? 4.9e-324 : -1e-310);
+      return;
+    default: /* far over (or special values, from fz_num) */
+      for (k = 0; k < 3; ++k) v[k] *= 1e3;
+      return;
+  }
+}
+
+/* Bytes a step takes from the program, whatever it decodes from them (zeros past their end). */
+enum { kStepRecord = 64 };
+
 static void op_step(model_t* m, pks_fuzz_src_t* s) {
   pks_input_t in;
   pks_output_t out;
   pks_budget_t b;
   const pks_budget_t* bp;
   const uint8_t shape = fz_u8(s);
+  const uint8_t kind = fz_u8(s); /* q mode (3 bits), linear (3) and angular (2) twist modes */
   pks_status_t st, want;
   const char* why;
   int j;
@@ -127,26 +190,24 @@ static void op_step(model_t* m, pks_fuzz_src_t* s) {
   in.dof = (shape & 0x0f) == 0 ? fz_int(s, -2, 9) : PKS_MAX_DOF;
   m->now += fz_num(s, 0.0, 0.3);
   in.now_s = (shape & 0x30) == 0x30 ? fz_num(s, -1e3, 1e3) : m->now;
-  in.twist_time_s = in.now_s - fz_num(s, 0.0, 0.5);
-  for (j = 0; j < PKS_MAX_DOF; ++j) {
-    const pks_joint_limits_t* l = &m->info.limits[j];
-    if (shape & 0x40) {
-      in.q_rad[j] = m->info.joint_type[j] == PKS_JOINT_CONTINUOUS
-                        ? fz_num(s, -10.0, 10.0)
-                        : fz_num(s, l->lower - 0.7, l->upper + 0.7);
-    } else {
-      in.q_rad[j] = m->q[j];
-    }
-  }
+  /* Fresh, a little old, or stale (older than the timeout). */
+  in.twist_time_s = (shape & 0x30) == 0x10 ? in.now_s - m->cfg.stale_timeout_s * (1.0 + fz_u8(s))
+                                           : in.now_s - fz_num(s, 0.0, 0.5);
+  for (j = 0; j < PKS_MAX_DOF; ++j)
+    in.q_rad[j] = (shape & 0x40) ? step_q(m, j, (uint8_t)(kind & 7), s) : m->q[j];
   in.has_qdot = (shape & 0x80) ? fz_int(s, 0, 1) : 0;
   if (in.has_qdot != 0)
     for (j = 0; j < PKS_MAX_DOF; ++j) in.qdot_rad_s[j] = fz_num(s, -3.0, 3.0);
-  for (j = 0; j < 3; ++j) {
-    in.twist_lin_m_s[j] = fz_num(s, -0.5, 0.5);
-    in.twist_ang_rad_s[j] = fz_num(s, -1.0, 1.0);
+  step_twist(m, in.twist_lin_m_s, m->cfg.twist_lin_max_m_s, (uint8_t)((kind >> 3) & 7), s);
+  { /* the angular part: random, zero, the linear part's mode, at its norm */
+    const uint8_t lin = (uint8_t)((kind >> 3) & 7);
+    const uint8_t ang[4] = {0, 3, lin, 4};
+    step_twist(m, in.twist_ang_rad_s, m->cfg.twist_ang_max_rad_s, ang[kind >> 6], s);
   }
   in.gripper_events = fz_u8(s) < 8 ? fz_u8(s) : 0u;
-  b.max_units = small_units(fz_int(s, 0, 80));
+  /* A search budget of a few units mostly (a unit is a rollout step or a tree node: what an
+   * input costs), up to 80 in 1 of 16. */
+  b.max_units = small_units(fz_int(s, 0, fz_u8(s) < 16 ? 80 : 6));
   b.budget_ns = fz_u8(s) < 64 ? (int64_t)fz_int(s, -10, 200000) : 0;
 
   bp = fz_u8(s) < 16 ? NULL : &b; /* NULL: no search */
@@ -175,7 +236,7 @@ static void op_search(model_t* m, pks_fuzz_src_t* s) {
   pks_budget_t b;
   int64_t units = -1;
   pks_status_t st, want;
-  b.max_units = small_units(fz_int(s, 0, 200));
+  b.max_units = small_units(fz_int(s, 0, fz_u8(s) < 16 ? 200 : 12));
   b.budget_ns = fz_u8(s) < 64 ? (int64_t)fz_int(s, -10, 200000) : 0;
   want = expect_budget(m, &b);
   if (want == PKS_OK && !m->stepped) want = PKS_ERR_OUT_OF_ORDER;
@@ -363,7 +424,14 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t head = fz_u8(s);
   const int preset = fz_u8(s) % PKS_PRESET_COUNT;
   const int robot = fz_u8(s) % (uint8_t)pks_robot_count();
-  const int profile = (head & 0x07) == 0 ? PKS_PROFILE_DESKTOP : PKS_PROFILE_MCU;
+  /* What an input costs: the desktop profile (its tree is four layers deep, its init constructs
+   * 7.5 MiB) in 1 of 32 inputs, the tree's depth mostly 1 or 2 (each step of PrediKCT searches
+   * the whole tree: (|Q| |U|)^depth leaves). */
+  const uint8_t cost = fz_u8(s);
+  const int profile =
+      (head & 0x07) == 0 && (cost & 0x03) == 0 ? PKS_PROFILE_DESKTOP : PKS_PROFILE_MCU;
+  static const int32_t kDepthMcu[8] = {1, 1, 1, 2, 2, 2, 3, 3};
+  static const int32_t kDepthDesktop[8] = {1, 1, 1, 2, 2, 2, 3, 4};
   pks_status_t st;
   pks_diagnostics_t d;
   int ops = 0, j;
@@ -371,18 +439,21 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   memset(&m, 0, sizeof(m));
   if (pks_config_default(&m.cfg, preset, pks_robot_name(robot)) != PKS_OK) abort();
   m.cfg.profile = profile;
-  if (preset == PKS_PRESET_PREDIKCT && profile == PKS_PROFILE_MCU) m.cfg.predikct.depth = 3;
+  m.cfg.predikct.depth =
+      (profile == PKS_PROFILE_MCU ? kDepthMcu : kDepthDesktop)[(cost >> 2) & 7];
   m.cfg.seed = fz_u64(s);
   m.cfg.limit_output_accel = (head >> 3) & 1;
   m.cfg.clamp = (head >> 4) & 1;
-  /* The executor with any algorithm (its inputs: boxes at and past limits, zero and large
-   * twists, near-singular q come from the op stream below). */
-  if ((fz_u8(s) & 3) == 0) m.cfg.sns = 1;
+  /* The executor with any algorithm in half the inputs, besides its own presets (its inputs:
+   * joints at and past their limits, zero, limit-sized and huge twists, near-singular q, stale
+   * twists, come from op_step). */
+  if ((fz_u8(s) & 1) == 0) m.cfg.sns = 1;
   m.cfg.stale_timeout_s = 0.05 + 0.01 * (fz_u8(s) % 100);
   m.cfg.period_s = (head & 0x20) ? 0.01 + 0.001 * (fz_u8(s) % 90) : 0.1;
   m.cfg.accel_limit_rad_s2 = 0.5 + 0.1 * (fz_u8(s) % 100);
   m.cfg.q_margin_rad = 1e-6 + 0.01 * (fz_u8(s) % 100);
   m.cfg.twist_lin_max_m_s = (fz_u8(s) < 32) ? 0.2 : 10.0;
+  m.cfg.twist_ang_max_rad_s = (fz_u8(s) < 32) ? 0.5 : 10.0;
   for (j = 0; j < PKS_MAX_DOF; ++j) {
     const uint8_t nb = fz_u8(s);
     pks_joint_limits_t* l = &m.cfg.limits[j];
@@ -411,7 +482,9 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  : 0.5 * (m.info.limits[j].lower + m.info.limits[j].upper);
   m.now = 1.0;
 
-  while (s->n > 0 && ops++ < 256) {
+  /* At most 64 calls, 16 on the desktop profile (whose inputs libFuzzer keeps choosing: they
+   * reach code the mcu profile does not). */
+  while (s->n > 0 && ops++ < (profile == PKS_PROFILE_DESKTOP ? 16 : 64)) {
     const uint8_t op = fz_u8(s);
     switch (op % 16) {
       case 0:
@@ -420,9 +493,11 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 3:
       case 4:
       case 5:
-      case 6:
-        op_step(&m, s);
+      case 6: {
+        pks_fuzz_src_t rec = fz_take(s, kStepRecord);
+        op_step(&m, &rec);
         break;
+      }
       case 7:
         op_search(&m, s);
         break;

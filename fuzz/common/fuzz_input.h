@@ -26,6 +26,16 @@ static inline uint8_t fz_u8(pks_fuzz_src_t* s) {
   }
   return v;
 }
+/* The next n bytes (fewer at the end) as a source of their own: a record of fixed size, so that
+ * what one call of a program decodes never shifts the calls after it. */
+static inline pks_fuzz_src_t fz_take(pks_fuzz_src_t* s, size_t n) {
+  pks_fuzz_src_t r;
+  r.p = s->p;
+  r.n = n < s->n ? n : s->n;
+  s->p += r.n;
+  s->n -= r.n;
+  return r;
+}
 static inline uint16_t fz_u16(pks_fuzz_src_t* s) {
   const uint16_t a = fz_u8(s);
   return (uint16_t)(a | (uint16_t)(fz_u8(s) << 8));

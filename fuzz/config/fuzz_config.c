@@ -5,8 +5,8 @@
  * then pks_init in memory of random size and alignment. It asserts:
  *   - every status is one pks_init documents, and *out is NULL exactly on error;
  *   - a refused init leaves no controller in the memory (once the memory checks passed);
- *   - an accepted config gives a controller whose limits are the config's, that steps 20
- *     cycles within every output guarantee (tests/capi/pks_guarantees.h), and that a second
+ *   - an accepted config gives a controller whose limits are the config's, that steps 2 to 9
+ *     cycles (searching a few units) within every output guarantee (tests/capi/pks_guarantees.h), and that a second
  *     init of the same config accepts too (init is a function of the config alone).
  * Built with -fsanitize=fuzzer,address,undefined (fuzz/config/CMakeLists.txt). */
 #include <math.h>
@@ -120,6 +120,11 @@ static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuz
   pks_checker_t k;
   pks_robot_info_t info;
   double q[PKS_MAX_DOF], now = 0.0;
+  /* A few cycles with a few search units each: enough to reach every path an accepted config
+   * opens (the stale ramp included), cheap enough for volume. */
+  const uint8_t plan = fz_u8(s);
+  const int cycles = 2 + plan % 8;
+  const int64_t units = (plan >> 3) % 9;
   int i, j;
   PKS_FUZZ_CHECK(pks_checker_begin(&k, c, cfg) == 0, "robot info");
   PKS_FUZZ_CHECK(pks_get_robot_info(c, &info) == PKS_OK, "robot info");
@@ -140,10 +145,10 @@ static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuz
                : info.limits[j].lower +
                      (info.limits[j].upper - info.limits[j].lower) * (fz_u8(s) / 255.0);
   }
-  for (i = 0; i < 20; ++i) {
+  for (i = 0; i < cycles; ++i) {
     pks_input_t in;
     pks_output_t out;
-    pks_budget_t b = {20, 0};
+    pks_budget_t b = {units, 0};
     pks_status_t st;
     const char* why;
     memset(&in, 0, sizeof(in));
@@ -151,7 +156,7 @@ static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuz
     memcpy(in.q_rad, q, sizeof(q));
     now += cfg->period_s;
     in.now_s = now;
-    in.twist_time_s = i < 15 ? now : 0.0; /* then stale */
+    in.twist_time_s = i < cycles - cycles / 4 ? now : 0.0; /* then stale */
     in.twist_lin_m_s[i % 3] = (fz_u8(s) - 128.0) / 128.0 * 0.3;
     in.twist_ang_rad_s[(i + 1) % 3] = (fz_u8(s) - 128.0) / 128.0 * 0.5;
     if (!(sqrt(in.twist_lin_m_s[i % 3] * in.twist_lin_m_s[i % 3]) <= cfg->twist_lin_max_m_s))
@@ -170,12 +175,12 @@ static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuz
       abort();
     }
     for (j = 0; j < PKS_MAX_DOF; ++j) q[j] += out.qdot_rad_s[j] * cfg->period_s;
-    if (i % 5 == 4) PKS_FUZZ_CHECK(pks_search(c, &b, NULL) == PKS_OK, "search");
+    if (i % 3 == 2) PKS_FUZZ_CHECK(pks_search(c, &b, NULL) == PKS_OK, "search");
   }
   {
     pks_diagnostics_t d;
     PKS_FUZZ_CHECK(pks_get_diagnostics(c, &d) == PKS_OK, "diagnostics");
-    PKS_FUZZ_CHECK(d.guard_faults == 0 && d.rejected_calls == 0 && d.steps == 20, "counters");
+    PKS_FUZZ_CHECK(d.guard_faults == 0 && d.rejected_calls == 0 && d.steps == (uint64_t)cycles, "counters");
   }
 }
 
@@ -208,8 +213,14 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     PKS_FUZZ_CHECK(st == PKS_OK, "config_default");
   }
 
-  /* Mostly the small profile: a desktop init constructs 7.5 MiB, which would dominate. */
-  if (fz_u8(s) >= 32) cfg.profile = PKS_PROFILE_MCU;
+  /* Mostly the small profile: a desktop controller's tree search (four layers) and its 7.5 MiB
+   * init would dominate. The desktop in 1 of 32 inputs; the tree 1 to 4 layers deep (4 does
+   * not fit the mcu profile: PKS_ERR_CONFIG_EXCEEDS_PROFILE). */
+  {
+    const uint8_t cost = fz_u8(s);
+    if (cost >= 8) cfg.profile = PKS_PROFILE_MCU;
+    if (cfg.algorithm == PKS_ALGORITHM_PREDIKCT) cfg.predikct.depth = 1 + (cost >> 3) % 4;
+  }
 
   /* 2. Changes: raw bytes over the struct, or field by field. */
   if ((head & 6) == 6) {
