@@ -8,7 +8,8 @@
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
-#                or until FUZZ_RUNS executions each if that comes first (docs/testing.md)
+#                or until FUZZ_RUNS executions each if that comes first (docs/testing.md);
+#                make fuzz-coverage the line coverage of capi/ and core/ from their corpora
 #   make install the C ABI (header, static library, CMake package, pkg-config) into PREFIX
 #   make can-test  the CAN tests (protocol, link, SocketCAN on a real kernel's vcan: this host's,
 #                or a Debian kernel under qemu); part of make test
@@ -26,10 +27,12 @@ ASAN_BUILD ?= build/asan
 FUZZ_BUILD ?= build/clang-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 0
+FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz install demo study study-sensitivity \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study \
+	study-sensitivity \
 	bench clean regen \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
 
@@ -85,6 +88,25 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 		ctest --output-on-failure -V -L fuzz > fuzz.log 2>&1 || rc=$$?; \
 		grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|Test +#|tests passed|tests failed" fuzz.log; \
 		[ $$rc -eq 0 ] || { tail -50 fuzz.log; echo "make fuzz: failed, full log in $(FUZZ_BUILD)/fuzz.log"; exit 1; }
+
+# Line coverage (llvm-cov) of capi/, core/ and port/ reached by the corpora the last `make fuzz` left in
+# $(FUZZ_BUILD)/fuzz-corpus: every input run once through the harnesses built with clang's
+# source-based coverage (no sanitizers) in $(FUZZ_COV_BUILD). Report in $(FUZZ_COV_BUILD)/coverage.txt.
+FUZZERS := fuzz_capi fuzz_config fuzz_can_decoders
+fuzz-coverage: deps
+	@tools/deps.sh test
+	[ -f $(FUZZ_COV_BUILD)/CMakeCache.txt ] || cmake -S . -B $(FUZZ_COV_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DPKS_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPKS_BUILD_BENCH=OFF \
+		-DPKS_CPU_VARIANTS=OFF "-DCMAKE_C_FLAGS=-fprofile-instr-generate -fcoverage-mapping" \
+		"-DCMAKE_CXX_FLAGS=-fprofile-instr-generate -fcoverage-mapping" \
+		-DCMAKE_EXE_LINKER_FLAGS=-fprofile-instr-generate $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_COV_BUILD) -j $(JOBS) --target $(FUZZERS)
+	cd $(FUZZ_COV_BUILD) && rm -f *.profraw && for f in $(FUZZERS); do \
+		LLVM_PROFILE_FILE=$$f.profraw fuzzers/$$f -runs=0 $(CURDIR)/$(FUZZ_BUILD)/fuzz-corpus/$$f 2>&1 | tail -1 || exit 1; \
+		done; llvm-profdata merge -o fuzz.profdata *.profraw && \
+		llvm-cov report fuzzers/fuzz_capi -object fuzzers/fuzz_config -object fuzzers/fuzz_can_decoders \
+			-instr-profile=fuzz.profdata -ignore-filename-regex='^/usr/|^$(CURDIR)/(robots|fuzz|tests|build)/' \
+			> coverage.txt && cat coverage.txt
 
 test-fuzz:
 	$(MAKE) fuzz FUZZ_SECONDS=60 FUZZ_RUNS=0

@@ -205,8 +205,8 @@ static void op_step(model_t* m, pks_fuzz_src_t* s) {
     step_twist(m, in.twist_ang_rad_s, m->cfg.twist_ang_max_rad_s, ang[kind >> 6], s);
   }
   in.gripper_events = fz_u8(s) < 8 ? fz_u8(s) : 0u;
-  /* A search budget of a few units mostly (a unit is a rollout step or a tree node: what an
-   * input costs), up to 80 in 1 of 16. */
+  /* A search budget of a few units mostly (a unit is one lockstep step of a batch of PrediKCS
+   * rollouts: the search is most of what an input costs), up to 80 in 1 of 16. */
   b.max_units = small_units(fz_int(s, 0, fz_u8(s) < 16 ? 80 : 6));
   b.budget_ns = fz_u8(s) < 64 ? (int64_t)fz_int(s, -10, 200000) : 0;
 
