@@ -94,3 +94,11 @@ for i, head in enumerate([0x00, 0x02, 0x08, 0x30, 0xc0, 0x06, 0x01, 0x00, 0x08, 
     write('config', 'seed-%02d' % i,
           [head, 0, (preset + 1) & 0xff, 0, i % 3, cost] + inrange(96))
 write('config', 'seed-zeros', [0] * 64)
+
+# The recommended preset (PKS_PRESET_PREDIKCS = 10; appended last so that the seeds above keep
+# their bytes): the mcu profile, sns on by the preset, a few steps with search budgets.
+prog = capi_config(0x01, 10, 0, 0x05, False)
+for qmode in range(6):
+    prog += step(0x41, qmode, [0, 3, 4, 6, 0, 1][qmode], [0, 1, 3, 2, 2, 0][qmode])
+write('capi', 'seed-10', prog)
+write('config', 'seed-11', [0x00, 0, 11, 0, 0, 16] + inrange(96))
