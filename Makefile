@@ -161,6 +161,7 @@ study: build
 	    --jobs $(JOBS) --out $(BUILD)/study/$$s || exit 1; \
 	done
 	$(BUILD)/bin/pks-replay $(wildcard ../shared/data/fetch-teleop/*.bag) --out $(BUILD)/study/replay
+	/usr/bin/python3 tools/study/pks-study-bars $(BUILD)/study
 
 # Rewrites tests/study/golden/ (the study_golden test's checksums) from a short run of this
 # build: only after an intended change of results, then `make study` for docs/study.md.

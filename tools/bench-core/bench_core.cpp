@@ -181,10 +181,11 @@ pks_controller_t* capi_make(pks_preset_t preset, std::uint64_t seed, pks_cpu_var
 // The same measurement as throughput(), through the C ABI with a forced CPU variant: search
 // throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
 // or library lacks the variant.
-bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps) {
+bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
+                     pks_preset_t preset = PKS_PRESET_PREDIKCS_LONG) {
   if (!pks_cpu_variant_supported(v)) return false;
   std::unique_ptr<unsigned char[]> mem;
-  pks_controller_t* c = capi_make(PKS_PRESET_PREDIKCS_LONG, 2, v, &mem);
+  pks_controller_t* c = capi_make(preset, 2, v, &mem);
   {  // the goals of set_goals(), through the C ABI
     const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
     Mat3 down;
@@ -386,6 +387,17 @@ int main(int argc, char** argv) {
       if (vr.v == chosen) arms = a, steps = s;
     }
     j.add("predikcs_lanes_speedup", arms / arms1);
+    {  // the recommended preset: rollouts one at a time through the executor (no lanes)
+      double ra = 0.0, rs = 0.0;
+      if (capi_throughput(chosen, &ra, &rs, PKS_PRESET_PREDIKCS)) {
+        j.add("predikcs_recommended_arms_per_s", ra);
+        j.add("predikcs_recommended_steps_per_s", rs);
+        j.add("predikcs_recommended_steps_vs_long", rs / steps);
+        std::printf("PrediKCS search, PKS_PRESET_PREDIKCS (%s): %.0f arms/s, %.0f rollout steps/s "
+                    "(%.2fx the long-horizon preset's steps/s)\n",
+                    pks_cpu_variant_name(chosen), ra, rs, rs / steps);
+      }
+    }
     if (search_only) return 0;
     {  // the core linked directly (tools and tests do): the baseline instructions, lanes on
       double ac = 0.0, sc = 0.0;
