@@ -24,7 +24,7 @@ static long g_cycles = 100000;
 // executor holds joints and the law's J^+ u is not what it must produce. `prev` is the last
 // output (the acceleration box's centre).
 static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutput<N>& out,
-                           const Vec& prev = Vec::Zero()) {
+                           const Vec& prev = Vec::Zero(), double zmax = 0.0) {
   const Chain<N>& ch = c.chain();
   for (int j = 0; j < N; ++j) {
     assert_true(std::isfinite(out.qdot(j)));
@@ -58,11 +58,13 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   // The bound: rounding (1e-9) for an exact projection; with the damped law (law_damping
   // lambda) its twice-projected nullspace term leaks (lambda^2 (J J^T + lambda^2 I)^-1)^2 J z,
   // whose norm is at most max_sigma sigma (lambda^2 / (sigma^2 + lambda^2))^2 |z| =
-  // (3 sqrt(3) / 16) lambda |z| (at sigma = lambda / sqrt(3)), z the capped pull.
+  // (3 sqrt(3) / 16) lambda |z| (at sigma = lambda / sqrt(3)), z the capped pull. With the
+  // nullspace change limit the term mixes this cycle's pull with the last ones (each projected,
+  // which does not lengthen it): zmax is the largest pull since the controller last dropped its
+  // nullspace term (a zero or stale twist).
   double bound = 1e-9;
   const double lam = c.params().law_damping;
-  if (lam > 0.0 && !(out.flags & kFlagNoTarget))
-    bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * c.predikcs().pull(out.target, in.q).norm();
+  if (lam > 0.0) bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * zmax;
   return (ev.J * out.qdot - want).norm() / bound;  // must stay below 1
 }
 
@@ -78,6 +80,7 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
   double now = 0.0;
   Vec q = g.q_within_limits();
   Vec prev = Vec::Zero();
+  double zmax = 0.0;
   for (long i = 0; i < cycles; ++i) {
     // Runs of 50 coherent cycles (the state follows the output, so the search window's
     // alignment holds and nullspace targets are in use), each from a fresh random state.
@@ -91,8 +94,13 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
     StepOutput<N> out;
     c->step(in, steps(static_cast<std::int64_t>(g.u(0, 400))), &out);
     if (!(out.flags & kFlagNoTarget) && (out.target - q).squaredNorm() > 0.0) ++with_target;
-    const double leak = check_output(*c, in, out, prev);
+    if (c->params().algorithm == Algorithm::kPrediKCS && !(out.flags & kFlagNoTarget)) {
+      const double z = c->predikcs().pull(out.target, q).norm();
+      zmax = z > zmax ? z : zmax;
+    }
+    const double leak = check_output(*c, in, out, prev, zmax);
     prev = out.qdot;
+    if (out.flags & (kFlagStale | kFlagZeroTwist)) zmax = 0.0;
     if (!(out.flags & (kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist))) ++clean;
     worst_leak = leak > worst_leak ? leak : worst_leak;
     if (in.twist.squaredNorm() == 0.0 && !(out.flags & kFlagStale))

@@ -74,6 +74,9 @@ template <int N>
 struct ExecutorScratch {
   PseudoInverse<N> P;  // factored on J W
   Jacobian<N> JW;
+  // execute_in_boxes's second attempt (in the state, not on the stack: docs/embedded.md).
+  double shifted_lo[N], shifted_hi[N];
+  VecN<N> alt;
 };
 
 namespace executor_detail {
@@ -435,18 +438,19 @@ ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const 
   // the task in the boxes shifted by it (still inside the safety boxes); take that when it
   // scales the twist less. Cost: one more sns_execute, only when the twist was scaled.
   if (r.scale < 1.0 && null.cwiseAbs().maxCoeff() > 0.0) {
-    double sl[N], sh[N];
+    double* sl = scratch->shifted_lo;
+    double* sh = scratch->shifted_hi;
     for (int j = 0; j < N; ++j) {  // bound: N joints
       const double alo = last(j) - dv, ahi = last(j) + dv;
       const double l = safe_lo[j] > alo ? safe_lo[j] : alo, h = safe_hi[j] < ahi ? safe_hi[j] : ahi;
       sl[j] = (l <= h ? l : safe_lo[j]) - null(j);
       sh[j] = (l <= h ? h : safe_hi[j]) - null(j);
     }
-    VecN<N> q2;
+    VecN<N>& q2 = scratch->alt;
     ExecutorResult r2 =
         sns_execute<N>(P, u, task, VecN<N>::Zero(), sl, sh, max_iterations, scratch, &q2);
     if (r2.feasible && r2.scale > r.scale) {
-      q2 += null;
+      q2 += null;  // (q2 is scratch: nothing else reads it after this call)
       bool inside = true;
       for (int j = 0; j < N; ++j)  // bound: N joints
         inside = inside && q2(j) >= safe_lo[j] && q2(j) <= safe_hi[j];

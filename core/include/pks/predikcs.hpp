@@ -762,16 +762,17 @@ class PrediKCS {
   Vec law(const ChainEval<N>& cur, const Vec6& u, const Vec& z, const Vec& q, const Vec& v) const {
     if (!p_.rollout_executor && nullspace_passes() == 1)
       return cur.P.solve_with_nullspace(u, z);  // eq. 10
-    const Vec task = cur.P.solve(u);
-    const Vec null = cur.P.project_nullspace(z, nullspace_passes());
-    if (!p_.rollout_executor) return task + null;
-    double lo[N], hi[N];
+    // The rollout law's vectors and boxes live in the state (law_), not on the stack: this is the
+    // deepest call of the search (docs/embedded.md's stack bound).
+    law_.task = cur.P.solve(u);
+    law_.null = cur.P.project_nullspace(z, nullspace_passes());
+    if (!p_.rollout_executor) return law_.task + law_.null;
     bool outside;
-    for (int j = 0; j < N; ++j) safety_box<N>(*chain_, q, j, p_.dt, &lo[j], &hi[j], &outside);  // bound: N
-    Vec qdot;
-    (void)execute_in_boxes<N>(cur.P, u, task, null, lo, hi, v, p_.accel_limit * p_.dt,
-                              p_.sns_max_iterations, &exec_, &qdot);
-    return qdot;
+    for (int j = 0; j < N; ++j)  // bound: N joints
+      safety_box<N>(*chain_, q, j, p_.dt, &law_.lo[j], &law_.hi[j], &outside);
+    (void)execute_in_boxes<N>(cur.P, u, law_.task, law_.null, law_.lo, law_.hi, v,
+                              p_.accel_limit * p_.dt, p_.sns_max_iterations, &exec_, &law_.qdot);
+    return law_.qdot;
   }
 
   // s_i -> s_{i+1} (eq. 11) and the reward of that transition (eqs. 14-17).
@@ -848,6 +849,11 @@ class PrediKCS {
 
   SearchStats stats_;
   mutable ExecutorScratch<N> exec_;  // the rollouts' executor (rollout_executor)
+  struct LawScratch {
+    Vec task, null, qdot;
+    double lo[N], hi[N];
+  };
+  mutable LawScratch law_;  // law()'s working vectors
 };
 
 }  // namespace pks
