@@ -250,7 +250,10 @@ fault_scenario() {
   ok=0
   name=$1
   start_candump "$OUT/$name.candump"
-  start_closed_loop 1000 $name "--clock sim --seconds 6 --operator-seconds 6 --budget-units 8 --budget-ms 0"
+  # The fault is sent once the loop has reached t = 3 s of simulated time; under a slow (TCG,
+  # loaded) guest it lands up to ~1.5 s later, so the loop runs to 10 s: time for the rest after a
+  # late fault too (a 6 s loop missed it once in a loaded CI run: fault at 4.43 s, no rest by 6 s).
+  start_closed_loop 1000 $name "--clock sim --seconds 10 --operator-seconds 10 --budget-units 8 --budget-ms 0"
   wait_for "$OUT/$name.teleop" "t=  2.99" 600 || { say "  the loop did not reach t=3 s"; ok=1; }
   "$CANSEND" "$IFACE" "$2"
   wait $TELEOP
