@@ -266,6 +266,25 @@ static void test_rollouts_through_executor(void** s) {
     pks::Rng r(11);
     values[e] = c->predikcs().evaluate_target(target, 7, &r);
   }
+  // rollout_executor alone turns the lanes off (the other law changes above do too): the paper's
+  // long-horizon preset uses lane batches on this profile, and none with the executor.
+  if (Profile::kRolloutLanes) {
+    for (int e = 0; e < 2; ++e) {
+      pks::Params p = pks::preset_params(Preset::kPrediKCSLong);
+      p.seed = 3;
+      p.rollout_executor = e == 1;
+      std::unique_ptr<Ctl> c(new Ctl());
+      assert_true(c->init(p, fetch()) == pks::CoreStatus::kOk);
+      set_test_goals(c.get());
+      StepOutput<N> out;
+      for (int i = 0; i < 3; ++i) c->step(input(q, u, 0.1 * (i + 1)), steps(500), &out);
+      const auto batches = c->predikcs().stats().lane_batches;
+      std::printf("long-horizon preset, rollout_executor %d: %llu lane batches\n", e,
+                  static_cast<unsigned long long>(batches));
+      if (e == 0) assert_true(batches > 0);
+      else assert_int_equal(batches, 0);
+    }
+  }
   std::printf("value without / with the executor: %.12g / %.12g\n", values[0], values[1]);
   assert_true(std::isfinite(values[0]));
   assert_true(std::fabs(values[0] - values[1]) <= 1e-9 * (1.0 + std::fabs(values[0])));
