@@ -40,6 +40,7 @@ if(PKS_CPU_VARIANTS)
     add_library(pks_variant_${_v}_objs OBJECT ${_pks_variant_sources})
     target_include_directories(pks_variant_${_v}_objs PRIVATE
       ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
+      ${CMAKE_CURRENT_SOURCE_DIR}/config
       $<TARGET_PROPERTY:pks_core,INTERFACE_INCLUDE_DIRECTORIES>
       $<TARGET_PROPERTY:pks_robots,INTERFACE_INCLUDE_DIRECTORIES>
       $<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>)
@@ -73,6 +74,7 @@ target_include_directories(predikcs PUBLIC
 # The core's headers (and Eigen's) are needed to compile capi/src only: taken from the targets'
 # properties instead of linking them, so that nothing of them reaches a user's build.
 target_include_directories(predikcs PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/config
   $<TARGET_PROPERTY:pks_core,INTERFACE_INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:pks_robots,INTERFACE_INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>)
@@ -84,6 +86,14 @@ add_dependencies(predikcs pks_core pks_robots)
 # The merged objects call libm (sin, cos, exp, ...) and nothing of the C++ runtime, so a C
 # program links the archive with the C compiler (tests/capi/install checks that).
 target_link_libraries(predikcs INTERFACE m)
+
+# The configuration table (capi/config/pks_config_table.h): one row per range-checked field of
+# pks_config_t, read by pks_init's validation and by the programs that must agree with it (the
+# fuzzer, the study, the tuner, the documentation check). Not installed: a user's contract is
+# predikcs.h alone.
+add_library(pks_config_table INTERFACE)
+target_include_directories(pks_config_table INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/config)
+target_link_libraries(pks_config_table INTERFACE predikcs)
 
 # The header's version is the package's: a mismatch with project() would install a package
 # that lies about its contents.

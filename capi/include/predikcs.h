@@ -7,7 +7,8 @@
  * name starts with pks_, every type with pks_ and ends in _t, every macro with PKS_.
  *
  * How to use it (docs/c-api.md has a complete 100 Hz control loop):
- *   1. pks_config_default(&cfg, PKS_PRESET_..., "fetch_gripper"); change fields you need.
+ *   1. pks_config_default(&cfg, PKS_PRESET_..., "fetch_gripper"); for the small profile,
+ *      pks_config_fit_profile(&cfg, PKS_PROFILE_MCU); change fields you need.
  *   2. Give the controller memory: pks_controller_size(cfg.profile) bytes aligned to
  *      pks_controller_align() (or the compile-time PKS_CONTROLLER_SIZE_* / PKS_CONTROLLER_ALIGN,
  *      e.g. a static buffer). pks_init() builds the controller inside it.
@@ -62,9 +63,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 4
+#define PKS_VERSION_MINOR 5
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.4.0"
+#define PKS_VERSION_STRING "0.5.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -280,7 +281,9 @@ size_t pks_controller_align(void);
  * Configuration. Always start from pks_config_default(); every field may then be changed within
  * the range its comment gives (pks_init refuses anything else with PKS_ERR_CONFIG_INVALID, NaN or
  * infinity with PKS_ERR_NOT_FINITE, an unknown enum value with PKS_ERR_BAD_ENUM). Fields of an
- * algorithm other than the configured one are validated too but otherwise unused. */
+ * algorithm other than the configured one are validated too but otherwise unused. docs/c-api.md,
+ * "Parameters", lists every checked field with its range and status, generated from the table
+ * pks_init checks with. */
 
 /* The port table: how time reaches the library (libcanard's vtable idea). */
 typedef struct pks_port_t {
@@ -443,6 +446,18 @@ typedef struct pks_config_t {
  * Errors: PKS_ERR_NULL (cfg or robot), PKS_ERR_BAD_ENUM (preset), PKS_ERR_UNKNOWN_ROBOT; on error
  * *cfg is zeroed (and refused by pks_init). O(robots x name length). ISR: yes. */
 pks_status_t pks_config_default(pks_config_t* cfg, pks_preset_t preset, const char* robot);
+
+/* Makes *cfg fit `profile`: sets cfg->profile and lowers each parameter that a profile's
+ * capacity bounds to that capacity (predikcs.rollouts_per_arm to max_rollouts, predikct.depth,
+ * branch_q and branch_u to max_tree_depth, max_branch_q and max_branch_u); a value within its
+ * capacity is kept, and nothing else changes. Call it after pks_config_default when the profile
+ * is not the desktop: e.g. PKS_PRESET_PREDIKCT's depth 4 becomes the mcu's 3 (a plain
+ * cfg.profile = PKS_PROFILE_MCU is refused by pks_init: PKS_ERR_CONFIG_EXCEEDS_PROFILE). Every
+ * preset then fits either profile. PrediKCS's dt_s, horizon_s and window_s are never changed
+ * (their derived sizes, which pks_init checks, are the user's choice; every preset's fit both).
+ * Errors: PKS_ERR_NULL; PKS_ERR_CONFIG_VERSION (cfg not made by pks_config_default of this
+ * version); PKS_ERR_BAD_ENUM (profile); on error *cfg is unchanged. O(1). ISR: yes. */
+pks_status_t pks_config_fit_profile(pks_config_t* cfg, pks_profile_t profile);
 
 /* ---------------------------------------------------------------------------------------------
  * Lifetime. */

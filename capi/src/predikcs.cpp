@@ -11,8 +11,10 @@
 #include <cstring>
 #include <new>
 #include <type_traits>
+#include <utility>
 
 #include "cpu_variant.hpp"
+#include "pks_config_table.h"
 #include "pks/controller.hpp"
 #include "pks_robots/registry.hpp"
 
@@ -381,81 +383,86 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   reward_from(p.tree_reward, &c->predikct.reward);
 }
 
-struct Range {
-  double v, lo, hi;
+// ---------------------------------------------------------------------------------------------
+// The configuration table (capi/config/pks_config_table.h) as data: kind, offset, range and
+// profile capacity of each row (its names and doc are for the tools).
+struct Row {
+  int kind;
+  std::size_t offset;
+  double min, max;
+  int cap;
 };
+#define PKS_CAPI_ROW(kind, field, key, min, max, cap, doc) \
+  Row{kind, offsetof(pks_config_t, field), min, max, cap},
+constexpr Row kRows[] = {PKS_CONFIG_TABLE(PKS_CAPI_ROW)};
+#undef PKS_CAPI_ROW
+constexpr int kRowCount = static_cast<int>(sizeof(kRows) / sizeof(kRows[0]));
+static_assert(kRowCount > 0 && kRowCount < 100, "the loops below state their bound as kRowCount");
 
-bool rewards_ok(const pks_reward_t& r) {
-  return within(r.distance, -1e6, 1e6) && within(r.manipulability, -1e6, 1e6) &&
-         within(r.joint_limit, -1e6, 1e6) && within(r.acceleration, -1e6, 1e6) &&
-         within(r.limit_zone_rad, 0.0, 10.0);
+// Each row's kind is its field's C type (the reads below go through the offset).
+template <class T>
+using FieldType = typename std::remove_cv<typename std::remove_reference<T>::type>::type;
+#define PKS_CAPI_ROW_TYPE(kind, field, key, min, max, cap, doc)                           \
+  static_assert(std::is_same<FieldType<decltype(std::declval<pks_config_t&>().field)>,  \
+                             typename std::conditional<kind == PKS_CFG_REAL, double,     \
+                                                       std::int32_t>::type>::value,       \
+                "row " key ": its kind does not match the field's type");                 \
+  static_assert(kind != PKS_CFG_FLAG || (min == 0 && max == 1), "row " key ": a flag is 0/1"); \
+  static_assert(cap == PKS_CAP_NONE || kind == PKS_CFG_INT, "row " key ": only a count has a cap");
+PKS_CONFIG_TABLE(PKS_CAPI_ROW_TYPE)
+#undef PKS_CAPI_ROW_TYPE
+
+double real_at(const pks_config_t& c, const Row& r) {
+  double v;
+  std::memcpy(&v, reinterpret_cast<const unsigned char*>(&c) + r.offset, sizeof(v));
+  return v;
 }
-bool rewards_finite(const pks_reward_t& r) {
-  return finite(r.distance) && finite(r.manipulability) && finite(r.joint_limit) &&
-         finite(r.acceleration) && finite(r.limit_zone_rad);
+std::int32_t int_at(const pks_config_t& c, const Row& r) {
+  std::int32_t v;
+  std::memcpy(&v, reinterpret_cast<const unsigned char*>(&c) + r.offset, sizeof(v));
+  return v;
+}
+void set_int_at(pks_config_t* c, const Row& r, std::int32_t v) {
+  std::memcpy(reinterpret_cast<unsigned char*>(c) + r.offset, &v, sizeof(v));
+}
+bool row_within(const pks_config_t& c, const Row& r) {
+  if (r.kind == PKS_CFG_REAL) return within(real_at(c, r), r.min, r.max);
+  return within(static_cast<double>(int_at(c, r)), r.min, r.max);
+}
+bool rules_hold(const pks_config_t& cfg) {
+  const pks_config_t* c = &cfg;
+#define PKS_CAPI_RULE(ok, doc) \
+  if (!(ok)) return false;
+  PKS_CONFIG_RULES(PKS_CAPI_RULE)
+#undef PKS_CAPI_RULE
+  return true;
+}
+
+// The capacity of profile P that bounds a row (PKS_CAP_*), or INT32_MAX.
+template <class P>
+constexpr std::int32_t capacity(int cap) {
+  return cap == PKS_CAP_ROLLOUTS     ? P::kMaxRollouts
+         : cap == PKS_CAP_TREE_DEPTH ? P::kMaxTreeDepth
+         : cap == PKS_CAP_BRANCH_Q   ? P::kMaxBranchQ
+         : cap == PKS_CAP_BRANCH_U   ? P::kMaxBranchU
+                                     : INT32_MAX;
 }
 
 // Everything pks_init checks after the memory, in the documented order. Profile already valid.
+// Each status is one pass over the table's rows (bound: kRowCount, about 60) or the joints.
 pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robot_out) {
   const pks::RobotModel* robot = find_robot(c.robot, PKS_ROBOT_NAME_MAX);
   if (robot == nullptr) return PKS_ERR_UNKNOWN_ROBOT;
   if (robot->dof != N) return PKS_ERR_CONFIG_EXCEEDS_PROFILE;
   *robot_out = robot;
 
-  if (c.algorithm < PKS_ALGORITHM_MIN_NORM || c.algorithm > PKS_ALGORITHM_PREDIKCS ||
-      (c.clamp != PKS_CLAMP_PER_JOINT && c.clamp != PKS_CLAMP_SCALE) ||
-      (c.op.model != PKS_OP_MODEL_GOAL && c.op.model != PKS_OP_MODEL_LINE &&
-       c.op.model != PKS_OP_MODEL_GAMEPAD) ||
-      (c.limit_output_accel != 0 && c.limit_output_accel != 1) ||
-      (c.nullspace_within_limits != 0 && c.nullspace_within_limits != 1) ||
-      (c.sns != 0 && c.sns != 1) ||
-      (c.predikcs.rollout_executor != 0 && c.predikcs.rollout_executor != 1) ||
-      c.cpu_variant < PKS_CPU_AUTO || c.cpu_variant >= PKS_CPU_VARIANT_COUNT)
-    return PKS_ERR_BAD_ENUM;
+  for (const Row& r : kRows)  // bound: kRowCount
+    if ((r.kind == PKS_CFG_ENUM || r.kind == PKS_CFG_FLAG) && !row_within(c, r))
+      return PKS_ERR_BAD_ENUM;
   if (c.reserved0 != 0 || c.predikcs.reserved1 != 0) return PKS_ERR_CONFIG_INVALID;
 
-  const Range r[] = {
-      {c.period_s, 1e-4, 10.0},
-      {c.accel_limit_rad_s2, 1e-3, 1e4},
-      {c.plant_substep_s, 1e-5, c.predikcs.dt_s},
-      {c.stale_timeout_s, 1e-3, 3600.0},
-      {c.q_margin_rad, 1e-6, 10.0},
-      {c.twist_lin_max_m_s, 1e-6, 1e3},
-      {c.twist_ang_max_rad_s, 1e-6, 1e3},
-      {c.damping_max, 0.0, 10.0},
-      {c.damping_manip_threshold, 0.0, 10.0},
-      {c.servo_cond_slowdown, 0.0, 1e6},
-      {c.servo_cond_halt, 0.0, 1e6},
-      {c.servo_limit_margin_rad, 0.0, 10.0},
-      {c.damping, 0.0, 10.0},
-      {c.gradient_gain, 0.0, 100.0},
-      {c.op.noise_frac, 0.0, 10.0},
-      {c.op.min_speed, 0.0, 100.0},
-      {c.op.goal_dt_s, 1e-3, 100.0},
-      {c.op.line_noise, 0.0, 100.0},
-      {c.op.gamepad_approach_m, 0.0, 10.0},
-      {c.op.gamepad_switch_ratio, 1.0, 1e6},
-      {c.predikcs.alpha, 0.0, 100.0},
-      {c.predikcs.dt_s, 1e-3, 100.0},
-      {c.predikcs.horizon_s, 0.0, 1000.0},
-      {c.predikcs.window_s, 0.0, 1000.0},
-      {c.predikcs.voo_uniform_prob, 0.0, 1.0},
-      {c.predikcs.gamma, 0.0, 1.0},
-      {c.predikcs.voo_sigma_frac, 0.0, 10.0},
-      {c.predikcs.align_threshold_rad, 0.0, 100.0},
-      {c.predikcs.best_hysteresis, 0.0, 10.0},
-      {c.predikcs.best_confidence, 0.0, 100.0},
-      {c.predikcs.law_damping, 0.0, 10.0},
-      {c.predikcs.pull_speed_max_rad_s, 0.0, 100.0},
-      {c.predikcs.pull_accel_share, 0.0, 1.0},
-      {c.predikct.window_s, 1e-3, 100.0},
-      {c.predikct.gamma, 0.0, 1.0},
-      {c.predikct.accel_limit_rad_s2, 1e-3, 1e4},
-  };
-  for (const Range& x : r)  // bound: 36 fields
-    if (!finite(x.v)) return PKS_ERR_NOT_FINITE;
-  if (!rewards_finite(c.predikcs.reward) || !rewards_finite(c.predikct.reward))
-    return PKS_ERR_NOT_FINITE;
+  for (const Row& r : kRows)  // bound: kRowCount
+    if (r.kind == PKS_CFG_REAL && !finite(real_at(c, r))) return PKS_ERR_NOT_FINITE;
   for (int j = 0; j < N; ++j) {  // bound: N joints
     const pks_joint_limits_t& l = c.limits[j];
     const bool continuous = robot->joint_types[j] == pks::JointType::kContinuous;
@@ -464,23 +471,13 @@ pks_status_t validate_config(const pks_config_t& c, const pks::RobotModel** robo
       return PKS_ERR_NOT_FINITE;
   }
 
-  for (const Range& x : r)  // bound: 36 fields
-    if (!within(x.v, x.lo, x.hi)) return PKS_ERR_CONFIG_INVALID;
-  // Both servo thresholds or neither, slowdown in [1, halt).
-  if ((c.servo_cond_slowdown > 0.0) != (c.servo_cond_halt > 0.0) ||
-      (c.servo_cond_halt > 0.0 &&
-       !(c.servo_cond_slowdown >= 1.0 && c.servo_cond_slowdown < c.servo_cond_halt)))
-    return PKS_ERR_CONFIG_INVALID;
-  if (!rewards_ok(c.predikcs.reward) || !rewards_ok(c.predikct.reward))
-    return PKS_ERR_CONFIG_INVALID;
-  // Plain validity of the integers; whether they fit the profile is checked below for the
-  // configured algorithm only (a min-norm controller does not care about tree depth).
-  if (c.predikcs.rollouts_per_arm < 1 || c.predikcs.rollouts_per_arm > 1024 ||
-      c.predikcs.voo_tries < 1 || c.predikcs.voo_tries > 64 || c.predikct.depth < 1 ||
-      c.predikct.depth > 64 || c.predikct.branch_q < 1 || c.predikct.branch_q > 64 ||
-      c.predikct.branch_u < 1 || c.predikct.branch_u > 64 || c.sns_max_iterations < 1 ||
-      c.sns_max_iterations > 64)
-    return PKS_ERR_CONFIG_INVALID;
+  // Plain validity of every row; whether a count fits the profile (its cap) is checked by
+  // core_fit for the configured algorithm only (a min-norm controller does not care about
+  // tree depth).
+  for (const Row& r : kRows)  // bound: kRowCount
+    if ((r.kind == PKS_CFG_REAL || r.kind == PKS_CFG_INT) && !row_within(c, r))
+      return PKS_ERR_CONFIG_INVALID;
+  if (!rules_hold(c)) return PKS_ERR_CONFIG_INVALID;
 
   for (int j = 0; j < N; ++j) {  // bound: N joints
     const pks_joint_limits_t& l = c.limits[j];
@@ -504,8 +501,6 @@ pks_status_t core_fit(const pks_config_t& c) {
       return PKS_ERR_CONFIG_EXCEEDS_PROFILE;
     case pks::CoreStatus::kRobotMismatch:
       return PKS_ERR_CONFIG_EXCEEDS_PROFILE;
-    case pks::CoreStatus::kInvalidParameter:
-      return PKS_ERR_CONFIG_INVALID;
   }
   return PKS_ERR_CONFIG_INVALID;
 }
@@ -983,6 +978,20 @@ pks_status_t pks_config_default(pks_config_t* cfg, pks_preset_t preset, const ch
   cfg->q_margin_rad = 0.5;
   cfg->twist_lin_max_m_s = 10.0;
   cfg->twist_ang_max_rad_s = 10.0;
+  return PKS_OK;
+}
+
+pks_status_t pks_config_fit_profile(pks_config_t* cfg, pks_profile_t profile) {
+  if (cfg == nullptr) return PKS_ERR_NULL;
+  if ((cfg->version >> 8) != (PKS_VERSION_NUMBER >> 8)) return PKS_ERR_CONFIG_VERSION;
+  if (profile != PKS_PROFILE_DESKTOP && profile != PKS_PROFILE_MCU) return PKS_ERR_BAD_ENUM;
+  cfg->profile = profile;
+  for (const Row& r : kRows) {  // bound: kRowCount
+    if (r.cap == PKS_CAP_NONE) continue;
+    const std::int32_t cap = profile == PKS_PROFILE_DESKTOP ? capacity<ProfileDesktop>(r.cap)
+                                                            : capacity<ProfileMcu>(r.cap);
+    if (int_at(*cfg, r) > cap) set_int_at(cfg, r, cap);
+  }
   return PKS_OK;
 }
 

@@ -4,6 +4,10 @@
 
 pks_add_test(NAME test_capi SOURCES test_capi.c LIBS predikcs)
 
+# The configuration table (capi/config/pks_config_table.h) row by row against pks_init, and
+# pks_config_fit_profile.
+pks_add_test(NAME test_capi_config_table SOURCES test_capi_config_table.c LIBS pks_config_table)
+
 # 100,000 randomized cycles in the release build; the sanitizer build runs 10,000 (the same
 # paths, ten times slower per cycle).
 if(PKS_SANITIZE)

@@ -18,8 +18,8 @@ static pks_controller_t* make_on(pks_block_t* b, pks_preset_t preset, pks_profil
   pks_config_t cfg;
   pks_controller_t* c = NULL;
   assert_int_equal(pks_config_default(&cfg, preset, robot), PKS_OK);
-  cfg.profile = profile;
-  if (preset == PKS_PRESET_PREDIKCT && profile == PKS_PROFILE_MCU) cfg.predikct.depth = 3;
+  /* (PKS_PRESET_PREDIKCT's depth 4 becomes the mcu's 3: every preset fits either profile) */
+  assert_int_equal(pks_config_fit_profile(&cfg, profile), PKS_OK);
   assert_int_equal(pks_init(b->mem, b->size, &cfg, &c), PKS_OK);
   assert_non_null(c);
   if (cfg_out) *cfg_out = cfg;

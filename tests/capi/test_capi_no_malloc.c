@@ -50,8 +50,7 @@ static void run(pks_block_t* blk, int preset, int profile, int cycles) {
 
   pks_alloc_guard_arm();
   assert_int_equal(pks_config_default(&cfg, preset, "fetch_gripper"), PKS_OK);
-  cfg.profile = profile;
-  if (preset == PKS_PRESET_PREDIKCT && profile == PKS_PROFILE_MCU) cfg.predikct.depth = 3;
+  assert_int_equal(pks_config_fit_profile(&cfg, profile), PKS_OK);
   cfg.port.now_ns = fake_now;
   cfg.port.ctx = &t;
   assert_int_equal(pks_init(blk->mem, blk->size, &cfg, &c), PKS_OK);

@@ -499,12 +499,14 @@ static void test_profile_refusals(void** s) {
   p = preset_params(Preset::kPrediKCT);
   p.tree_depth = Profile::kMaxTreeDepth + 1;
   assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
+  // Ranges and NaN are the C ABI's configuration table now, not the core's (tests/capi:
+  // m_inf_alpha, m_gamma); the core checks only what depends on the profile. A horizon far too
+  // long for any profile (or not finite) is refused before its sizes become integers.
   p = preset_params(Preset::kPrediKCSLong);
-  p.alpha = std::nan("");
-  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kInvalidParameter));
-  p = preset_params(Preset::kPrediKCSLong);
-  p.w = 1.5;
-  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kInvalidParameter));
+  p.h = 1e300;
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
+  p.h = std::nan("");
+  assert_int_equal(static_cast<int>(c->init(p, fetch())), static_cast<int>(CoreStatus::kConfigExceedsProfile));
   // The mcu profile refuses the long-horizon preset's window at k = 16 but takes the presets.
   auto* m = new Controller<ProfileMcu>();
   assert_int_equal(static_cast<int>(m->init(preset_params(Preset::kPrediKCSLong), fetch())), 0);

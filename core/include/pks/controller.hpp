@@ -20,7 +20,7 @@ namespace pks {
 
 enum class CoreStatus : int {
   kOk = 0,
-  kInvalidParameter = -1,      // a parameter is NaN, non-positive where it must be, out of range
+  // (-1, a parameter out of range, is no longer the core's: capi/config/pks_config_table.h)
   kConfigExceedsProfile = -2,  // the parameters need more than the profile's capacity
   kRobotMismatch = -3,         // the robot's dof is not the profile's
 };
@@ -75,46 +75,12 @@ class Controller {
   using Vec = VecN<N>;
   using OpModel = OperatorModel<Profile::kMaxGoals>;
 
+  // What depends on the profile: whether the configured algorithm's sizes fit its capacities
+  // (PrediKCS: k, the rewards and aligned states per rollout; PrediKCT: depth, |Q|, |U|).
+  // Every other rule on Params (ranges, finiteness, fields tied together) is the C ABI's
+  // configuration table (capi/config/pks_config_table.h), checked by pks_init before this: a
+  // caller of the core itself passes a preset or values inside that table. O(1).
   static CoreStatus validate(const Params& p) {
-    const double pos[] = {p.period_s, p.accel_limit, p.plant_substep_s, p.dt, p.tree_window_s,
-                          p.tree_accel_limit, p.stale_timeout_s, p.goal_dt};
-    for (double x : pos)  // bound: 8
-      if (!(x > 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
-    const double nonneg[] = {p.damping_max, p.damping_manip_threshold, p.damping, p.h, p.tau,
-                             p.alpha, p.op_noise_frac, p.op_min_speed, p.line_noise,
-                             p.voo_sigma_frac, p.align_threshold, p.best_hysteresis, p.gradient_gain,
-                             p.reward.limit_zone, p.tree_reward.limit_zone, p.servo_cond_slowdown,
-                             p.servo_cond_halt, p.servo_limit_margin, p.best_confidence, p.law_damping,
-                             p.pull_speed_max, p.gamepad_approach_m};
-    for (double x : nonneg)  // bound: 22
-      if (!(x >= 0.0) || !std::isfinite(x)) return CoreStatus::kInvalidParameter;
-    const double unit[] = {p.w, p.gamma, p.tree_gamma, p.pull_accel_share};
-    for (double x : unit)  // bound: 4
-      if (!(x >= 0.0 && x <= 1.0)) return CoreStatus::kInvalidParameter;
-    const double any[] = {p.reward.distance, p.reward.manipulability, p.reward.joint_limit,
-                          p.reward.acceleration, p.tree_reward.distance,
-                          p.tree_reward.manipulability, p.tree_reward.joint_limit,
-                          p.tree_reward.acceleration};
-    for (double x : any)  // bound: 8
-      if (!std::isfinite(x)) return CoreStatus::kInvalidParameter;
-    // Ranges that keep every derived count representable (rollout steps, substeps, ramp
-    // lengths are converted to integers): a parameter outside them is invalid, not truncated.
-    if (p.dt < 1e-3 || p.plant_substep_s < 1e-5 || p.accel_limit < 1e-3 ||
-        p.tree_accel_limit < 1e-3 || p.h > 1e4 || p.tau > 1e4 || p.period_s > 1e3 ||
-        p.tree_window_s > 1e3 || p.dt / p.plant_substep_s > 1e6 ||
-        p.tree_window_s / p.plant_substep_s > 1e6 || p.k > 1000000 || p.voo_tries > 64 ||
-        p.sns_max_iterations < 1 || p.sns_max_iterations > 64)
-      return CoreStatus::kInvalidParameter;
-    // Servo-like rules: both thresholds or neither, slowdown below halt.
-    if ((p.servo_cond_slowdown > 0.0) != (p.servo_cond_halt > 0.0) ||
-        (p.servo_cond_halt > 0.0 && !(p.servo_cond_slowdown >= 1.0 &&
-                                      p.servo_cond_slowdown < p.servo_cond_halt)))
-      return CoreStatus::kInvalidParameter;
-    if (p.plant_substep_s > p.dt || static_cast<int>(p.algorithm) < 0 ||
-        static_cast<int>(p.algorithm) > 4 || static_cast<int>(p.op_model) < 0 ||
-        static_cast<int>(p.op_model) > 2 || !(p.gamepad_switch_ratio >= 1.0) ||
-        !(p.gamepad_switch_ratio <= 1e6))
-      return CoreStatus::kInvalidParameter;
     if (p.algorithm == Algorithm::kPrediKCS && !PrediKCS<Profile>::fits(p))
       return CoreStatus::kConfigExceedsProfile;
     if (p.algorithm == Algorithm::kPrediKCT && !PrediKCT<Profile>::fits(p))

@@ -57,6 +57,8 @@ class PrediKCS {
   }
   static bool fits(const Params& p) {
     if (!(p.dt > 0.0) || !(p.h >= 0.0) || !(p.tau >= 0.0)) return false;
+    // Far too long (or not finite) before the sizes are converted to integers.
+    if (!((p.tau + p.h) / p.dt <= Profile::kMaxSteps)) return false;
     const Sizes s = sizes_for(p);
     return p.k >= 1 && p.k <= Profile::kMaxRollouts && s.steps <= Profile::kMaxSteps &&
            s.align_states <= Profile::kMaxAlignStates && p.voo_tries >= 1 && p.voo_tries <= 64;
