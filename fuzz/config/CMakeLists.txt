@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # fuzz_config: configuration and initialisation of the C ABI (fuzz_config.c).
-pks_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.c LIBS predikcs
+pks_add_fuzzer(NAME fuzz_config SOURCES fuzz_config.c LIBS predikcs pks_config_table
                CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus SECONDS ${PKS_FUZZ_SECONDS})
 if(TARGET fuzz_config)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/common

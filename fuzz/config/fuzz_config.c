@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "fuzz_input.h"
+#include "pks_config_table.h"
 #include "pks_guarantees.h"
 #include "predikcs.h"
 
@@ -29,79 +30,21 @@ static int64_t fuzz_now(void* ctx) {
   return g_clock_t;
 }
 
-/* Every double of the config, with the range its header comment documents. */
-typedef struct dfield_t {
-  size_t off;
-  double lo, hi;
-} dfield_t;
-#define DF(f, lo, hi) \
-  { offsetof(pks_config_t, f), lo, hi }
-#define RF(r)                                                                               \
-  DF(r.distance, -1e6, 1e6), DF(r.manipulability, -1e6, 1e6), DF(r.joint_limit, -1e6, 1e6), \
-      DF(r.acceleration, -1e6, 1e6), DF(r.limit_zone_rad, 0.0, 10.0)
-static const dfield_t kDoubles[] = {
-    DF(period_s, 1e-4, 10.0),
-    DF(accel_limit_rad_s2, 1e-3, 1e4),
-    DF(plant_substep_s, 1e-5, 1.0),
-    DF(stale_timeout_s, 1e-3, 3600.0),
-    DF(q_margin_rad, 1e-6, 10.0),
-    DF(twist_lin_max_m_s, 1e-6, 1e3),
-    DF(twist_ang_max_rad_s, 1e-6, 1e3),
-    DF(damping_max, 0.0, 10.0),
-    DF(damping_manip_threshold, 0.0, 10.0),
-    DF(damping, 0.0, 10.0),
-    DF(gradient_gain, 0.0, 100.0),
-    DF(op.noise_frac, 0.0, 10.0),
-    DF(op.min_speed, 0.0, 100.0),
-    DF(op.goal_dt_s, 1e-3, 100.0),
-    DF(op.line_noise, 0.0, 100.0),
-    DF(op.gamepad_approach_m, 0.0, 10.0),
-    DF(op.gamepad_switch_ratio, 1.0, 1e6),
-    DF(predikcs.alpha, 0.0, 100.0),
-    DF(predikcs.dt_s, 1e-3, 100.0),
-    DF(predikcs.horizon_s, 0.0, 1000.0),
-    DF(predikcs.window_s, 0.0, 1000.0),
-    DF(predikcs.voo_uniform_prob, 0.0, 1.0),
-    DF(predikcs.gamma, 0.0, 1.0),
-    DF(predikcs.voo_sigma_frac, 0.0, 10.0),
-    DF(predikcs.align_threshold_rad, 0.0, 100.0),
-    DF(predikcs.best_hysteresis, 0.0, 10.0),
-    DF(predikcs.best_confidence, 0.0, 100.0),
-    DF(predikcs.law_damping, 0.0, 10.0),
-    DF(predikcs.pull_speed_max_rad_s, 0.0, 100.0),
-    DF(predikcs.pull_accel_share, 0.0, 1.0),
-    RF(predikcs.reward),
-    DF(predikct.window_s, 1e-3, 100.0),
-    DF(predikct.gamma, 0.0, 1.0),
-    DF(predikct.accel_limit_rad_s2, 1e-3, 1e4),
-    RF(predikct.reward),
-    DF(servo_cond_slowdown, 0.0, 1e6),
-    DF(servo_cond_halt, 0.0, 1e6),
-    DF(servo_limit_margin_rad, 0.0, 10.0),
-};
-typedef struct ifield_t {
-  size_t off;
-  int lo, hi;
-} ifield_t;
-#define IF(f, lo, hi) \
-  { offsetof(pks_config_t, f), lo, hi }
-static const ifield_t kInts[] = {
-    IF(profile, 0, 1),
-    IF(algorithm, 0, 4),
-    IF(limit_output_accel, 0, 1),
-    IF(nullspace_within_limits, 0, 1),
-    IF(sns, 0, 1),
-    IF(sns_max_iterations, 1, 64),
-    IF(clamp, 0, 1),
-    IF(op.model, 0, 2),
-    IF(predikcs.rollout_executor, 0, 1),
-    IF(predikcs.rollouts_per_arm, 1, 17),
-    IF(predikcs.voo_tries, 1, 65),
-    IF(predikct.depth, 1, 5),
-    IF(predikct.branch_q, 1, 4),
-    IF(predikct.branch_u, 1, 3),
-    IF(cpu_variant, 0, 3),
-};
+/* Every range-checked field of the config, with its range: the configuration table
+ * (capi/config/pks_config_table.h), the one pks_init validates with. */
+static const pks_config_field_t kRows[] = PKS_CONFIG_FIELDS_INIT;
+#define ROW_COUNT (sizeof(kRows) / sizeof(kRows[0]))
+
+static int desktop_capacity(int cap) {
+  pks_profile_info_t p;
+  PKS_FUZZ_CHECK(pks_profile_info(PKS_PROFILE_DESKTOP, &p) == PKS_OK, "profile info");
+  switch (cap) {
+    case PKS_CAP_ROLLOUTS: return p.max_rollouts;
+    case PKS_CAP_TREE_DEPTH: return p.max_tree_depth;
+    case PKS_CAP_BRANCH_Q: return p.max_branch_q;
+    default: return p.max_branch_u;
+  }
+}
 
 static int documented_init_status(pks_status_t st) {
   switch (st) {
@@ -222,11 +165,20 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   /* Mostly the small profile: a desktop controller's tree search (four layers) and its 7.5 MiB
    * init would dominate. The desktop in 1 of 32 inputs; the tree 1 to 4 layers deep (4 does
-   * not fit the mcu profile: PKS_ERR_CONFIG_EXCEEDS_PROFILE). */
+   * not fit the mcu profile: PKS_ERR_CONFIG_EXCEEDS_PROFILE), or every count lowered to the
+   * mcu's by pks_config_fit_profile (1 in 4 inputs). */
   {
     const uint8_t cost = fz_u8(s);
     if (cost >= 8) cfg.profile = PKS_PROFILE_MCU;
     if (cfg.algorithm == PKS_ALGORITHM_PREDIKCT) cfg.predikct.depth = 1 + (cost >> 3) % 4;
+    if (cost >= 8 && (cost & 3) == 3) {
+      pks_profile_info_t mcu;
+      PKS_FUZZ_CHECK(pks_config_fit_profile(&cfg, PKS_PROFILE_MCU) == PKS_OK, "fit_profile");
+      PKS_FUZZ_CHECK(pks_profile_info(PKS_PROFILE_MCU, &mcu) == PKS_OK, "profile info");
+      PKS_FUZZ_CHECK(cfg.profile == PKS_PROFILE_MCU && cfg.predikct.depth <= mcu.max_tree_depth &&
+                         cfg.predikcs.rollouts_per_arm <= mcu.max_rollouts,
+                     "fit_profile fits the counts");
+    }
   }
 
   /* 2. Changes: raw bytes over the struct, or field by field. */
@@ -241,14 +193,21 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const int changes = fz_u8(s) % 12;
     for (i = 0; i < changes; ++i) {
       const uint8_t what = fz_u8(s);
-      if (what < 150) {
-        const dfield_t* f = &kDoubles[what % (sizeof(kDoubles) / sizeof(kDoubles[0]))];
-        const double v = fz_num(s, f->lo, f->hi);
-        memcpy((unsigned char*)&cfg + f->off, &v, sizeof(v));
+      if (what < 195) {
+        /* A row: a value inside, just outside or far outside its range (a count bounded by a
+         * profile capacity: up to one past the desktop's). */
+        const pks_config_field_t* f = &kRows[what % ROW_COUNT];
+        if (f->kind == PKS_CFG_REAL) {
+          const double v = fz_num(s, f->min, f->max);
+          memcpy((unsigned char*)&cfg + f->offset, &v, sizeof(v));
+        } else {
+          const int hi = f->cap == PKS_CAP_NONE ? (int)f->max : desktop_capacity(f->cap);
+          const int32_t v = fz_int(s, (int)f->min - 1, hi + 1);
+          memcpy((unsigned char*)&cfg + f->offset, &v, sizeof(v));
+        }
       } else if (what < 200) {
-        const ifield_t* f = &kInts[what % (sizeof(kInts) / sizeof(kInts[0]))];
-        const int32_t v = fz_int(s, f->lo - 1, f->hi + 1);
-        memcpy((unsigned char*)&cfg + f->off, &v, sizeof(v));
+        const int32_t v = fz_int(s, -1, 2); /* the profile, not a row: checked before memory */
+        cfg.profile = v;
       } else if (what < 240) {
         /* Narrow (or widen) one joint's limits. */
         pks_joint_limits_t* l = &cfg.limits[fz_u8(s) % PKS_MAX_DOF];
