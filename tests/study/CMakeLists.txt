@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # tests/study: the simulated study (tools/study) and the replay of real recordings (tools/replay).
-pks_add_test(NAME test_study_scenario SOURCES test_study_scenario.cpp LIBS pks_study TIMEOUT 120)
+pks_add_test(NAME test_study_scenario SOURCES test_study_scenario.cpp LIBS pks_study pks_config_table
+             TIMEOUT 120)
 target_compile_definitions(test_study_scenario PRIVATE PKS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 pks_add_test(NAME test_study_metrics SOURCES test_study_metrics.cpp LIBS pks_study TIMEOUT 120)
 pks_add_test(NAME test_study_operator SOURCES test_study_operator.cpp LIBS pks_study TIMEOUT 300)

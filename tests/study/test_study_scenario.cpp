@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "pks_config_table.h"
+#include "pks_robots/fetch_gripper.hpp"
+#include "pks_study/controllers.hpp"
 #include "pks_study/scenario.hpp"
 
 #include "pks_cmocka.h"  // last: see the header
@@ -202,11 +205,77 @@ void test_overrides(void** state) {
 
 }  // namespace
 
+// A controller statement's keys are the C ABI's configuration table's
+// (capi/config/pks_config_table.h): each parses, and a value outside its row reaches pks_init
+// and is refused with the row's status.
+void test_config_table_keys(void** state) {
+  (void)state;
+  static const pks_config_field_t rows[] = PKS_CONFIG_FIELDS_INIT;
+  const std::vector<std::string> keys = pks_study::config_table_keys();
+  assert_int_equal(keys.size(), sizeof(rows) / sizeof(rows[0]) - 1);  // all but period_s
+  expect_error(std::string(kBase) + "controller c predikcs-long period_s 0.01\n",
+               "unknown controller parameter 'period_s'", "period_s");
+  for (const pks_config_field_t& r : rows) {
+    const std::string key = r.key;
+    if (key == "period_s") continue;
+    const Scenario sc = pks_study::parse_scenario(
+        std::string(kBase) + "controller c predikcs-long " + key + " 1\n", "x.scenario", ".");
+    assert_int_equal(sc.controllers.size(), 1);
+    if (r.kind == PKS_CFG_FLAG) continue;  // the study takes any non-zero number as 1
+    pks_study::ControllerSetup s;
+    s.spec = {"c", r.kind == PKS_CFG_REAL ? "predikct" : "predikcs-long",
+              {{key, r.kind == PKS_CFG_REAL ? std::nan("") : r.max + 1}}};
+    s.robot = &pks::robots::fetch_gripper::kModel;
+    const pks_status_t want = r.kind == PKS_CFG_REAL  ? PKS_ERR_NOT_FINITE
+                              : r.kind == PKS_CFG_INT ? PKS_ERR_CONFIG_INVALID
+                                                      : PKS_ERR_BAD_ENUM;
+    try {
+      (void)pks_study::make_core_controller(s);
+      fail_msg("%s: not refused", r.key);
+    } catch (const std::runtime_error& e) {
+      if (std::strstr(e.what(), pks_status_str(want)) == nullptr)
+        fail_msg("%s: %s (want %s)", r.key, e.what(), pks_status_str(want));
+    }
+  }
+  // Each key sets its row's field; PrediKCT's reward_* keys are its own reward's (the table's
+  // tree_reward_* rows), every other kind's PrediKCS's.
+  pks_config_t base;
+  assert_int_equal(pks_config_default(&base, PKS_PRESET_PREDIKCT, "fetch_gripper"), PKS_OK);
+  for (const char* kind : {"predikct", "predikcs-long"})
+    for (const pks_config_field_t& r : rows) {
+      std::string key = r.key;
+      if (key == "period_s") continue;
+      const bool tree_reward = key.rfind("tree_reward_", 0) == 0;
+      if (std::strcmp(kind, "predikct") == 0 && tree_reward) key = key.substr(5);
+      else if (std::strcmp(kind, "predikct") == 0 && key.rfind("reward_", 0) == 0) continue;
+      pks_config_t cfg = base;
+      const double v = r.kind == PKS_CFG_REAL ? 0.125 : r.kind == PKS_CFG_FLAG ? 1.0 : r.min + 1;
+      pks_study::apply_config({"c", kind, {{key, v}}}, &cfg);
+      double got;
+      if (r.kind == PKS_CFG_REAL) {
+        std::memcpy(&got, reinterpret_cast<const unsigned char*>(&cfg) + r.offset, sizeof(got));
+      } else {
+        std::int32_t i;
+        std::memcpy(&i, reinterpret_cast<const unsigned char*>(&cfg) + r.offset, sizeof(i));
+        got = i;
+      }
+      if (got != v) fail_msg("%s %s: field %s is %g, not %g", kind, key.c_str(), r.field, got, v);
+    }
+  pks_config_t cfg = base;
+  pks_study::apply_config({"c", "predikct", {{"reward_distance", 3.0}}}, &cfg);
+  assert_true(cfg.predikct.reward.distance == 3.0 &&
+              cfg.predikcs.reward.distance == base.predikcs.reward.distance);
+  cfg = base;
+  pks_study::apply_config({"c", "predikcs", {{"reward_distance", 3.0}}}, &cfg);
+  assert_true(cfg.predikcs.reward.distance == 3.0 &&
+              cfg.predikct.reward.distance == base.predikct.reward.distance);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_base_parses),    cmocka_unit_test(test_shipped_scenarios),
       cmocka_unit_test(test_errors),         cmocka_unit_test(test_include_cycle),
-      cmocka_unit_test(test_overrides),
+      cmocka_unit_test(test_overrides),      cmocka_unit_test(test_config_table_keys),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

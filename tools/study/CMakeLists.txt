@@ -18,7 +18,9 @@ add_library(pks_study STATIC
 )
 target_include_directories(pks_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The library itself, through its C ABI (src/core_adapter.cpp; pks_reward_parse for `weights`).
-target_link_libraries(pks_study PUBLIC pks_core pks_robots predikcs PRIVATE Ceres::ceres Threads::Threads)
+# Its keys are the configuration table's (capi/config/pks_config_table.h).
+target_link_libraries(pks_study PUBLIC pks_core pks_robots predikcs PRIVATE pks_config_table Ceres::ceres
+                      Threads::Threads)
 target_compile_options(pks_study PRIVATE ${PKS_WARNINGS} ${PKS_FP_FLAGS})
 
 add_executable(pks-study src/pks_study_main.cpp)

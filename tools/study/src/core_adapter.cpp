@@ -12,6 +12,7 @@
 
 #include "pks/pose.hpp"
 #include "pks_study/controllers.hpp"
+#include "pks_config_table.h"
 #include "predikcs.h"
 
 namespace pks_study {
@@ -39,75 +40,16 @@ void check(pks_status_t st, const std::string& label, const char* what) {
                              pks_status_str(st));
 }
 
-// Applies a spec's overrides to the configuration. Keys that belong to the study or to the
-// IK-target controller are skipped here. The C ABI validates every value at pks_init.
-void apply(const ControllerSpec& s, pks_config_t* c) {
-  // reward_* (and `weights`) set the reward of the controller's own algorithm.
-  pks_reward_t& reward = s.kind == "predikct" ? c->predikct.reward : c->predikcs.reward;
-  for (const auto& kv : s.params) {
-    const std::string& k = kv.first;
-    const double v = kv.second;
-    // Integers are checked before the cast (an out-of-range cast is undefined behaviour); the
-    // C ABI validates every value's range at pks_init.
-    const auto i32 = [&] {
-      if (!(v >= -1e9 && v <= 1e9) || v != std::floor(v))
-        throw std::runtime_error("controller '" + s.label + "': '" + k + "' must be an integer");
-      return static_cast<std::int32_t>(v);
-    };
-    if (k == "alpha") c->predikcs.alpha = v;
-    else if (k == "w") c->predikcs.voo_uniform_prob = v;
-    else if (k == "k") c->predikcs.rollouts_per_arm = i32();
-    else if (k == "h") c->predikcs.horizon_s = v;
-    else if (k == "tau") c->predikcs.window_s = v;
-    else if (k == "dt") c->predikcs.dt_s = v;
-    else if (k == "gamma") c->predikcs.gamma = v;
-    else if (k == "voo_tries") c->predikcs.voo_tries = i32();
-    else if (k == "voo_sigma_frac") c->predikcs.voo_sigma_frac = v;
-    else if (k == "align_threshold") c->predikcs.align_threshold_rad = v;
-    else if (k == "best_hysteresis") c->predikcs.best_hysteresis = v;
-    else if (k == "best_confidence") c->predikcs.best_confidence = v;
-    else if (k == "law_damping") c->predikcs.law_damping = v;
-    else if (k == "pull_speed_max") c->predikcs.pull_speed_max_rad_s = v;
-    else if (k == "pull_accel_share") c->predikcs.pull_accel_share = v;
-    else if (k == "rollout_executor") c->predikcs.rollout_executor = v != 0.0 ? 1 : 0;
-    else if (k == "reward_distance") reward.distance = v;
-    else if (k == "reward_manipulability") reward.manipulability = v;
-    else if (k == "reward_joint_limit") reward.joint_limit = v;
-    else if (k == "reward_limit_zone") reward.limit_zone_rad = v;
-    else if (k == "op_model") {
-      if (v != 0.0 && v != 1.0 && v != 2.0)
-        throw std::runtime_error("controller '" + s.label + "': op_model must be 0 (goal), 1 (line) or 2 (gamepad)");
-      c->op.model = v == 0.0 ? PKS_OP_MODEL_GOAL : v == 1.0 ? PKS_OP_MODEL_LINE : PKS_OP_MODEL_GAMEPAD;
-    }
-    else if (k == "op_noise_frac") c->op.noise_frac = v;
-    else if (k == "op_min_speed") c->op.min_speed = v;
-    else if (k == "goal_dt") c->op.goal_dt_s = v;
-    else if (k == "line_noise") c->op.line_noise = v;
-    else if (k == "gamepad_approach") c->op.gamepad_approach_m = v;
-    else if (k == "gamepad_switch_ratio") c->op.gamepad_switch_ratio = v;
-    else if (k == "damping") c->damping = v;
-    else if (k == "damping_max") c->damping_max = v;
-    else if (k == "damping_m0") c->damping_manip_threshold = v;
-    else if (k == "gradient_gain") c->gradient_gain = v;
-    else if (k == "nullspace_within_limits") c->nullspace_within_limits = v != 0.0 ? 1 : 0;
-    else if (k == "accel_limit") c->accel_limit_rad_s2 = v;
-    else if (k == "limit_output_accel") c->limit_output_accel = v != 0.0 ? 1 : 0;
-    else if (k == "sns") c->sns = v != 0.0 ? 1 : 0;
-    else if (k == "sns_max_iterations") c->sns_max_iterations = i32();
-    else if (k == "servo_cond_slowdown") c->servo_cond_slowdown = v;
-    else if (k == "servo_cond_halt") c->servo_cond_halt = v;
-    else if (k == "servo_limit_margin") c->servo_limit_margin_rad = v;
-    else if (k == "seed_offset") {
-      if (!(v >= 0.0 && v <= 1e15) || v != std::floor(v))
-        throw std::runtime_error("controller '" + s.label + "': seed_offset must be an integer in [0, 1e15]");
-      c->seed += static_cast<std::uint64_t>(v);
-    }
-    else if (k == "budget_steps") continue;
-    else if (k.rfind("ik_", 0) == 0)
-      throw std::runtime_error("controller '" + s.label + "': '" + k + "' is an ik-target parameter");
-    else
-      throw std::runtime_error("controller '" + s.label + "': unknown parameter '" + k + "'");
-  }
+// The configuration table (capi/config/pks_config_table.h): a key of a controller statement
+// is a row's key, its value goes to the row's field of pks_config_t.
+const pks_config_field_t kConfigRows[] = PKS_CONFIG_FIELDS_INIT;
+// The study sets the control period itself (the scenario's control rate): not a key.
+const char* const kStudyOwnedKey = "period_s";
+
+const pks_config_field_t* config_row(const std::string& key) {
+  for (const pks_config_field_t& r : kConfigRows)
+    if (key == r.key) return &r;
+  return nullptr;
 }
 
 class CoreController final : public TwistController {
@@ -118,7 +60,7 @@ class CoreController final : public TwistController {
           "pks_config_default");
     cfg.seed = s.seed;
     cfg.period_s = s.period_s;  // the guards' and accel box's period is the control period
-    apply(s.spec, &cfg);
+    apply_config(s.spec, &cfg);
     budget_ = static_cast<std::int64_t>(
         spec_param(s.spec, "budget_steps", static_cast<double>(s.budget_steps)));
     dof_ = s.robot->dof;
@@ -193,6 +135,54 @@ class CoreController final : public TwistController {
 };
 
 }  // namespace
+
+// Applies a spec's overrides to the configuration. Keys that belong to the study or to the
+// IK-target controller are skipped here. The C ABI validates every value at pks_init.
+void apply_config(const ControllerSpec& s, pks_config_t* c) {
+  for (const auto& kv : s.params) {
+    const std::string& k = kv.first;
+    const double v = kv.second;
+    if (k == "seed_offset") {
+      if (!(v >= 0.0 && v <= 1e15) || v != std::floor(v))
+        throw std::runtime_error("controller '" + s.label + "': seed_offset must be an integer in [0, 1e15]");
+      c->seed += static_cast<std::uint64_t>(v);
+      continue;
+    }
+    if (k == "budget_steps") continue;
+    if (k.rfind("ik_", 0) == 0)
+      throw std::runtime_error("controller '" + s.label + "': '" + k + "' is an ik-target parameter");
+    // reward_* (and `weights`) set the reward of the controller's own algorithm: PrediKCT's
+    // are the table's tree_reward_* rows.
+    const pks_config_field_t* r =
+        config_row(s.kind == "predikct" && k.rfind("reward_", 0) == 0 ? "tree_" + k : k);
+    if (r == nullptr || k == kStudyOwnedKey)
+      throw std::runtime_error("controller '" + s.label + "': unknown parameter '" + k + "'");
+    unsigned char* field = reinterpret_cast<unsigned char*>(c) + r->offset;
+    if (r->kind == PKS_CFG_REAL) {
+      std::memcpy(field, &v, sizeof(v));
+      continue;
+    }
+    // Integers are checked before the cast (an out-of-range cast is undefined behaviour); the
+    // C ABI validates every value's range at pks_init. A 0/1 switch takes any number, non-zero
+    // meaning 1.
+    std::int32_t i;
+    if (r->kind == PKS_CFG_FLAG) {
+      i = v != 0.0 ? 1 : 0;
+    } else {
+      if (!(v >= -1e9 && v <= 1e9) || v != std::floor(v))
+        throw std::runtime_error("controller '" + s.label + "': '" + k + "' must be an integer");
+      i = static_cast<std::int32_t>(v);
+    }
+    std::memcpy(field, &i, sizeof(i));
+  }
+}
+
+std::vector<std::string> config_table_keys() {
+  std::vector<std::string> keys;
+  for (const pks_config_field_t& r : kConfigRows)
+    if (std::string(r.key) != kStudyOwnedKey) keys.emplace_back(r.key);
+  return keys;
+}
 
 std::unique_ptr<TwistController> make_core_controller(const ControllerSetup& s) {
   return std::unique_ptr<TwistController>(new CoreController(s));

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "pks_robots/registry.hpp"
+#include "pks_study/controllers.hpp"  // config_table_keys
 #include "predikcs.h"  // pks_reward_parse, for `weights FILE`
 
 namespace pks_study {
@@ -470,20 +471,15 @@ const std::vector<std::string>& controller_kinds() {
 }
 
 const std::vector<std::string>& controller_param_keys() {
-  static const std::vector<std::string> k = {
-      // core Params fields (pks/params.hpp)
-      "alpha", "w", "k", "h", "tau", "dt", "gamma", "voo_tries", "voo_sigma_frac",
-      "align_threshold", "best_hysteresis", "reward_distance", "reward_manipulability", "reward_joint_limit",
-      "reward_limit_zone", "op_model", "op_noise_frac", "op_min_speed", "goal_dt", "line_noise",
-      "gamepad_approach", "gamepad_switch_ratio",
-      "damping", "damping_max", "damping_m0", "gradient_gain", "nullspace_within_limits", "accel_limit",
-      "limit_output_accel", "seed_offset", "sns", "sns_max_iterations", "servo_cond_slowdown",
-      "servo_cond_halt", "servo_limit_margin", "best_confidence", "law_damping", "rollout_executor",
-      "pull_speed_max", "pull_accel_share",
-      // the study's own
-      "budget_steps",
-      // the IK-target controller (tools/study/src/ik_target.cpp)
-      "ik_lookahead", "ik_gain", "ik_w_smooth", "ik_w_manip", "ik_manip_ref", "ik_iterations"};
+  static const std::vector<std::string> k = [] {
+    // The C ABI's configuration table (capi/config/pks_config_table.h): every row's key.
+    std::vector<std::string> keys = config_table_keys();
+    // The study's own, and the IK-target controller's (tools/study/src/ik_target.cpp).
+    for (const char* own : {"seed_offset", "budget_steps", "ik_lookahead", "ik_gain", "ik_w_smooth",
+                            "ik_w_manip", "ik_manip_ref", "ik_iterations"})
+      keys.emplace_back(own);
+    return keys;
+  }();
   return k;
 }
 

@@ -16,6 +16,7 @@
 #include "pks/pose.hpp"
 #include "pks/robot_model.hpp"
 #include "pks_study/scenario.hpp"
+#include "predikcs.h"
 
 namespace pks_study {
 
@@ -62,6 +63,15 @@ std::unique_ptr<TwistController> make_controller(const ControllerSetup& s);
 // The two factories behind make_controller.
 std::unique_ptr<TwistController> make_core_controller(const ControllerSetup& s);
 std::unique_ptr<TwistController> make_ik_target_controller(const ControllerSetup& s);
+
+// The keys of the C ABI's configuration table (capi/config/pks_config_table.h, docs/c-api.md
+// "Parameters") a controller statement may override: every row's but period_s, which is the
+// scenario's control period. For the predikct kind, reward_* set the tree_reward_* rows.
+std::vector<std::string> config_table_keys();
+// Sets the fields of *cfg that the spec's table keys name (seed_offset adds to cfg->seed; the
+// study's other keys are skipped). Throws std::runtime_error on an unknown key or a non-integer
+// count; ranges are pks_init's to check.
+void apply_config(const ControllerSpec& spec, pks_config_t* cfg);
 
 // The value of a spec parameter, or `def`.
 double spec_param(const ControllerSpec& s, const std::string& key, double def);
