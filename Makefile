@@ -10,6 +10,8 @@
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
 #                or until FUZZ_RUNS executions each if that comes first (docs/testing.md);
 #                make fuzz-coverage the line coverage of capi/ and core/ from their corpora
+#   make config-doc  rewrites docs/c-api.md's parameter list from the configuration table
+#                (capi/config/pks_config_table.h; test capi_doc_config_table checks it)
 #   make install the C ABI (header, static library, CMake package, pkg-config) into PREFIX
 #   make can-test  the CAN tests (protocol, link, SocketCAN on a real kernel's vcan: this host's,
 #                or a Debian kernel under qemu); part of make test
@@ -33,7 +35,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study \
 	study-sensitivity \
-	bench clean regen \
+	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
 
 all: build
@@ -194,6 +196,10 @@ bench: build
 
 regen:
 	/usr/bin/python3 robots/regen.py
+
+config-doc: configure
+	cmake --build $(BUILD) -j $(JOBS) --target pks-config-doc
+	$(BUILD)/bin/pks-config-doc --write docs/c-api.md
 
 clean:
 	rm -rf $(BUILD)

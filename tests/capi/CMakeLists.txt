@@ -7,6 +7,9 @@ pks_add_test(NAME test_capi SOURCES test_capi.c LIBS predikcs)
 # The configuration table (capi/config/pks_config_table.h) row by row against pks_init, and
 # pks_config_fit_profile.
 pks_add_test(NAME test_capi_config_table SOURCES test_capi_config_table.c LIBS pks_config_table)
+# docs/c-api.md's parameter list is the table's (tools/config-doc; `make config-doc` rewrites it).
+add_test(NAME capi_doc_config_table
+         COMMAND pks-config-doc --check ${CMAKE_SOURCE_DIR}/docs/c-api.md)
 
 # 100,000 randomized cycles in the release build; the sanitizer build runs 10,000 (the same
 # paths, ten times slower per cycle).
