@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "cpu_variant.hpp"
-#include "pks_config_table.h"
+#include "../config/pks_config_table.h"  // (relative: embedded/ builds capi/src with its own include paths)
 #include "pks/controller.hpp"
 #include "pks_robots/registry.hpp"
 
