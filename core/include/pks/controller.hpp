@@ -134,7 +134,29 @@ class Controller {
     configure_algorithms();
     last_qdot_.setZero();
     last_null_.setZero();
+    has_imposed_ = false;
     return CoreStatus::kOk;
+  }
+
+  // Imposes the nullspace target q* of the fast path, for every algorithm, until
+  // clear_nullspace_target() or init(): the law becomes eq. 10 with the pull of eq. 9 toward q*
+  // (nullspace_pull: alpha, pull_speed_max) instead of the algorithm's own nullspace term (the
+  // search's best arm, PrediKCT's tree, the gradient; none for min-norm and damped), projected
+  // with the cycle's factorization of the algorithm's task part (law_damping for PrediKCS, the
+  // constant damping of the damped baseline). Everything after the law is unchanged (the
+  // nullspace change limit, the executor or the nullspace scaling, the servo rules, the guards).
+  // PrediKCS's search still runs on step()'s budget and PrediKCT builds no tree.
+  // StepOutput::target reports q*. q must be finite and inside the limits (the C ABI checks);
+  // reset() keeps it. O(N).
+  void set_nullspace_target(const Vec& q) {
+    imposed_ = q;
+    has_imposed_ = true;
+  }
+  void clear_nullspace_target() { has_imposed_ = false; }
+  // Whether a target is imposed (and which, when target is not null). O(N).
+  bool nullspace_target(Vec* target) const {
+    if (has_imposed_ && target != nullptr) *target = imposed_;
+    return has_imposed_;
   }
 
   // Narrows a joint's limits (never widens them: the URDF's range is the hard bound). Call
@@ -248,7 +270,8 @@ class Controller {
   // boxes start from here. Cost O(N).
   void set_last_output(const Vec& qdot) { last_qdot_ = qdot; }
 
-  // Forgets the search window, the tree's memory and the commands (not goals, not parameters).
+  // Forgets the search window, the tree's memory and the commands (not goals, not parameters,
+  // not an imposed nullspace target).
   void reset() {
     kcs_.settle(&rng_);
     kcs_.reset();
@@ -272,10 +295,18 @@ class Controller {
   }
 
   // The law, as its task part J^+ u and its nullspace part (I - J^+ J) z (zero for the
-  // algorithms without one): two solves with the cycle's factorization.
+  // algorithms without one): two solves with the cycle's factorization. With an imposed target
+  // (set_nullspace_target) z is the pull toward it, for every algorithm.
   void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
                  Vec* null) {
     null->setZero();
+    if (has_imposed_) {
+      task_part(in, ev, task);
+      out->target = imposed_;
+      *null = ev.P.project_nullspace(nullspace_pull<N>(chain_, p_, imposed_, in.q),  // eqs. 9-10
+                                     law_nullspace_passes(p_));
+      return;
+    }
     switch (p_.algorithm) {
       case Algorithm::kMinNorm:
         *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
@@ -310,6 +341,16 @@ class Controller {
     task->setZero();
   }
 
+  // The task part J^+ u of the algorithm's law alone (an imposed target's fast path): the
+  // factorization and damping its own fast path uses (PrediKCT's and gradient projection's
+  // are the cycle's). Cost: at most one factorization and one solve.
+  void task_part(const StepInput<N>& in, ChainEval<N>& ev, Vec* task) const {
+    if (p_.algorithm == Algorithm::kDamped) ev.P.factor(ev.J, p_.damping * p_.damping);
+    if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0)
+      ev.P.factor(ev.J, p_.law_damping * p_.law_damping);
+    *task = ev.P.solve(in.twist);
+  }
+
   // The safety boxes of one cycle (see safety_box).
   struct Boxes {
     double lo[N], hi[N];
@@ -337,7 +378,7 @@ class Controller {
   // cycle's nullspace) by at most that share of the acceleration box per joint, the change's
   // direction kept (both ends are in the nullspace, so the result is too). O(N) and two solves.
   void limit_null_change(const ChainEval<N>& ev, Vec* null) const {
-    const Vec prev = ev.P.project_nullspace(last_null_, kcs_.nullspace_passes());
+    const Vec prev = ev.P.project_nullspace(last_null_, law_nullspace_passes(p_));
     const Vec d = *null - prev;
     const double big = d.cwiseAbs().maxCoeff();
     const double lim = p_.pull_accel_share * p_.accel_limit * p_.period_s;
@@ -464,6 +505,8 @@ class Controller {
   PrediKCT<Profile> kct_;
   Vec last_qdot_ = Vec::Zero();
   Vec last_null_ = Vec::Zero();  // last cycle's executed nullspace term (limit_null_change)
+  Vec imposed_ = Vec::Zero();    // the caller's nullspace target (set_nullspace_target)
+  bool has_imposed_ = false;
   ChainEval<N> ev_;  // step()'s scratch: the cycle's pose, Jacobian and factorization
   ExecutorScratch<N> exec_;  // the executor's and the servo rules' factorization
 };

@@ -34,6 +34,25 @@ struct SearchStats {
   std::uint64_t lane_settles = 0;  // batches ended early by the next cycle or a reset
 };
 
+// The nullspace pull of eq. 9, z = alpha (q* - q) (continuous joints wrapped), capped at
+// pull_speed_max (largest joint speed; direction kept). The one definition of the pull: the
+// PrediKCS fast path and rollouts (PrediKCS::pull) and a caller's target
+// (Controller::set_nullspace_target) use it. O(N).
+template <int N>
+VecN<N> nullspace_pull(const Chain<N>& chain, const Params& p, const VecN<N>& target,
+                       const VecN<N>& q) {
+  VecN<N> z = p.alpha * chain.difference(target, q);
+  if (p.pull_speed_max > 0.0) {
+    const double big = z.cwiseAbs().maxCoeff();
+    if (big > p.pull_speed_max) z *= p.pull_speed_max / big;
+  }
+  return z;
+}
+
+// Passes of eq. 10's nullspace projection (PseudoInverse::project_nullspace): two with
+// law_damping (the damped projection's leak into the task squared), else eq. 10's one. O(1).
+inline int law_nullspace_passes(const Params& p) { return p.law_damping > 0.0 ? 2 : 1; }
+
 template <class Profile>
 class PrediKCS {
  public:
@@ -180,19 +199,26 @@ class PrediKCS {
     return false;
   }
   const Sizes& sizes() const { return sz_; }
-  // The nullspace pull of eq. 9, alpha (q* - q), capped at pull_speed_max (largest joint speed;
-  // direction kept). The fast path and the rollouts use this one definition. O(N).
-  Vec pull(const Vec& target, const Vec& q) const {
-    Vec z = p_.alpha * chain_->difference(target, q);
-    if (p_.pull_speed_max > 0.0) {
-      const double big = z.cwiseAbs().maxCoeff();
-      if (big > p_.pull_speed_max) z *= p_.pull_speed_max / big;
-    }
-    return z;
+  // The nullspace pull of eq. 9 (nullspace_pull) with this search's parameters. O(N).
+  Vec pull(const Vec& target, const Vec& q) const { return nullspace_pull<N>(*chain_, p_, target, q); }
+  // Passes of the nullspace projection in the fast path and the rollouts (law_nullspace_passes).
+  int nullspace_passes() const { return law_nullspace_passes(p_); }
+
+  // One transition of the rollout model (eq. 11) toward target q*: from (q, v) with the
+  // state's kinematics cur and the command u, the law (eqs. 9-10, or the executor with
+  // rollout_executor), the plant model over dt, and next = the kinematics at the new q. What
+  // every rollout of the search does per step, for tools that score a target with the
+  // controller's own model (tools/tune). Cost: one law (see law()) and one evaluate().
+  void model_step(const Vec& target, const ChainEval<N>& cur, const Vec6& u, Vec* q, Vec* v,
+                  ChainEval<N>* next) const {
+    const Vec z = pull(target, *q);  // eq. 9
+    const Vec qdot = law(cur, u, z, *q, *v);
+    plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
+    evaluate(*q, next);
   }
-  // Passes of the nullspace projection in the fast path and the rollouts: two with
-  // law_damping (the damped projection's leak into the task squared), else eq. 10's one.
-  int nullspace_passes() const { return p_.law_damping > 0.0 ? 2 : 1; }
+
+  // FK, J and the law's factorization at q, as the rollouts compute them (evaluate()).
+  void evaluate_state(const Vec& q, ChainEval<N>* ev) const { evaluate(q, ev); }
 
   // Estimated value of target q* at the current state with a fresh set of `rollouts` rollouts
   // (used by tests and by the anytime benchmark as the reference evaluation). Does not touch the
@@ -779,10 +805,7 @@ class PrediKCS {
   void step_once(const Vec& target, const ChainEval<N>& cur, int goal, Rng* rng, Vec* q, Vec* v,
                  ChainEval<N>* next, double* reward) const {
     const Vec6 u = op_->sample_command(cur.pose, goal, rng);
-    const Vec z = pull(target, *q);  // eq. 9
-    const Vec qdot = law(cur, u, z, *q, *v);
-    plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
-    evaluate(*q, next);
+    model_step(target, cur, u, q, v, next);
     *reward = transition_reward<N>(*chain_, p_.reward, cur.pose, u, p_.dt, *next, *q);
   }
 
