@@ -62,9 +62,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 4
+#define PKS_VERSION_MINOR 5
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.4.0"
+#define PKS_VERSION_STRING "0.5.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -490,7 +490,8 @@ typedef struct pks_output_t {
   int32_t dof;                      /* the robot's dof (0 when not initialised) */
   int32_t reserved;                 /* 0 */
   double qdot_rad_s[PKS_MAX_DOF];   /* joint velocities to command; all 0 when status != PKS_OK */
-  double q_target_rad[PKS_MAX_DOF]; /* nullspace target q* in use (PrediKCS), else q; 0 on error */
+  double q_target_rad[PKS_MAX_DOF]; /* nullspace target q* in use (PrediKCS's, or the one
+                                       pks_set_nullspace_target imposed), else q; 0 on error */
   double manipulability;            /* sqrt(det(J J^T)) at q; 0 on error */
   double task_scale;                /* share of the twist executed, [0, 1]: 1 unless
                                        PKS_FLAG_TWIST_SCALED; 0 on error */
@@ -660,6 +661,32 @@ pks_status_t pks_manipulability(pks_controller_t* ctl, const double q_rad[], dou
  * PKS_ERR_OUT_OF_RANGE; the first error in text order. No allocation, no I/O. O(len). ISR: yes. */
 #define PKS_REWARD_TEXT_MAX 65536
 pks_status_t pks_reward_parse(const char* text, size_t len, pks_reward_t* out);
+
+/* ---------------------------------------------------------------------------------------------
+ * A caller's nullspace target (since 0.5.0). */
+
+/* Imposes the nullspace target q* of every following pks_step, for any algorithm, until
+ * pks_clear_nullspace_target or pks_init: the law becomes J^+ u + (I - J^+ J) z with z the
+ * pull of eq. 9, alpha (q* - q) (cfg.predikcs.alpha; continuous joints wrapped; capped at
+ * cfg.predikcs.pull_speed_max_rad_s when that is > 0), in place of the algorithm's own
+ * nullspace term (PrediKCS's best arm, PrediKCT's tree, gradient projection's gradient; min-norm
+ * and damped have none). J^+ is the algorithm's own (its damping; law_damping for PrediKCS).
+ * Everything after the law is unchanged: the nullspace change limit, the executor (sns = 1) or
+ * the nullspace scaling, the servo rules and every output guarantee of pks_step. PrediKCS
+ * keeps searching on pks_step's and pks_search's budgets (its arms are not used while a target
+ * is imposed); PrediKCT builds no tree. pks_step's q_target_rad reports q*. pks_reset keeps it.
+ * q_target_rad[0 .. n-1]: n must be the robot's dof; a bounded joint's target within its limits
+ * in use [lower, upper] (no margin: a target past a limit would pull the joint into it), a
+ * continuous joint's within +-PKS_CONTINUOUS_Q_MAX_RAD.
+ * Errors: PKS_ERR_NOT_INITIALISED, PKS_ERR_NULL, PKS_ERR_REENTRANT, PKS_ERR_SIZE (n),
+ * PKS_ERR_NOT_FINITE, PKS_ERR_JOINT_OUT_OF_RANGE; on error the call commands nothing and changes
+ * nothing but the error counters (a target imposed before stays, none stays none). Work: O(N).
+ * ISR: yes. */
+pks_status_t pks_set_nullspace_target(pks_controller_t* ctl, const double q_target_rad[],
+                                      int32_t n);
+/* Gives the nullspace back to the algorithm (no-op when no target is imposed).
+ * Errors: PKS_ERR_NOT_INITIALISED, PKS_ERR_REENTRANT. O(1). ISR: yes. */
+pks_status_t pks_clear_nullspace_target(pks_controller_t* ctl);
 
 #ifdef __cplusplus
 } /* extern "C" */

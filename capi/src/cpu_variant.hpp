@@ -45,6 +45,8 @@ struct pks_variant_api_t {
   decltype(&::pks_fk) fk;
   decltype(&::pks_jacobian) jacobian;
   decltype(&::pks_manipulability) manipulability;
+  decltype(&::pks_set_nullspace_target) set_nullspace_target;
+  decltype(&::pks_clear_nullspace_target) clear_nullspace_target;
 };
 
 extern "C" {

@@ -845,6 +845,27 @@ pks_status_t set_goals_impl(Instance<P>& x, const pks_pose_t* goals, std::int32_
   return PKS_OK;
 }
 
+// A nullspace target: the robot's dof, finite, each bounded joint within its limits in use (no
+// margin), each continuous one within PKS_CONTINUOUS_Q_MAX_RAD. On error nothing changes.
+template <class P>
+pks_status_t set_nullspace_target_impl(Instance<P>& x, const double* q, std::int32_t n) {
+  Common& c = x.c;
+  if (q == nullptr) return fail(c, PKS_ERR_NULL);
+  if (c.h.busy) return fail(c, PKS_ERR_REENTRANT);
+  if (n != N) return fail(c, PKS_ERR_SIZE);
+  if (!all_finite(q, N)) return fail(c, PKS_ERR_NOT_FINITE);
+  const pks::Chain<N>& ch = x.ctl.chain();
+  pks::VecN<N> target;
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    if (ch.bounded(j) ? !(q[j] >= ch.lower()[j] && q[j] <= ch.upper()[j])
+                      : !(std::fabs(q[j]) <= PKS_CONTINUOUS_Q_MAX_RAD))
+      return fail(c, PKS_ERR_JOINT_OUT_OF_RANGE);
+    target(j) = q[j];
+  }
+  x.ctl.set_nullspace_target(target);
+  return PKS_OK;
+}
+
 template <class P>
 pks_status_t reset_impl(Instance<P>& x) {
   Common& c = x.c;
@@ -1169,6 +1190,23 @@ pks_status_t pks_manipulability(pks_controller_t* ctl, const double q_rad[], dou
   });
 }
 
+pks_status_t pks_set_nullspace_target(pks_controller_t* ctl, const double q_target_rad[],
+                                      int32_t n) {
+  PKS_FORWARD(ctl, set_nullspace_target, ctl, q_target_rad, n);
+  return dispatch(ctl, [&](auto& x) -> pks_status_t {
+    return set_nullspace_target_impl(x, q_target_rad, n);
+  });
+}
+
+pks_status_t pks_clear_nullspace_target(pks_controller_t* ctl) {
+  PKS_FORWARD(ctl, clear_nullspace_target, ctl);
+  return dispatch(ctl, [](auto& x) -> pks_status_t {
+    if (x.c.h.busy) return fail(x.c, PKS_ERR_REENTRANT);
+    x.ctl.clear_nullspace_target();
+    return PKS_OK;
+  });
+}
+
 }  // extern "C"
 
 #if PKS_VARIANT_ID != PKS_VARIANT_BASELINE
@@ -1179,5 +1217,6 @@ extern "C" const pks_variant_api_t PKS_VARIANT_TABLE = {
     PKS_VARIANT_ID,     pks_init,        pks_step,           pks_search,
     pks_reset,          pks_set_goals,   pks_clear_goals,    pks_reset_belief,
     pks_get_belief,     pks_get_diagnostics, pks_get_robot_info, pks_fk,
-    pks_jacobian,       pks_manipulability};
+    pks_jacobian,       pks_manipulability, pks_set_nullspace_target,
+    pks_clear_nullspace_target};
 #endif

@@ -3,6 +3,9 @@
 # link the `predikcs` library as a user would.
 
 pks_add_test(NAME test_capi SOURCES test_capi.c LIBS predikcs)
+# A caller's nullspace target (pks_set_nullspace_target / pks_clear_nullspace_target).
+pks_add_test(NAME test_capi_nullspace_target SOURCES test_capi_nullspace_target.c LIBS predikcs
+             TIMEOUT 300)
 
 # 100,000 randomized cycles in the release build; the sanitizer build runs 10,000 (the same
 # paths, ten times slower per cycle).

@@ -57,6 +57,8 @@ int pks_header_only_uses_everything(void) {
   (void)pks_fk(c, in.q_rad, &pose, J);
   (void)pks_jacobian(c, in.q_rad, J);
   (void)pks_manipulability(c, in.q_rad, &m);
+  (void)pks_set_nullspace_target(c, in.q_rad, PKS_MAX_DOF);
+  (void)pks_clear_nullspace_target(c);
   return (int)(flags & 1u) + (ri.joint_type[0] == PKS_JOINT_REVOLUTE) +
          (ri.joint_type[1] == PKS_JOINT_CONTINUOUS) + (ri.joint_type[2] == PKS_JOINT_PRISMATIC) +
          (st == PKS_OK) + (int)n + (int)units + (m > 0.0) +

@@ -74,9 +74,13 @@ static void run(pks_block_t* blk, int preset, int profile, int cycles) {
       assert_int_equal(pks_fk(c, q, &goals[0], NULL), PKS_OK);
       assert_int_equal(pks_jacobian(c, q, J), PKS_OK);
       assert_int_equal(pks_manipulability(c, q, &m), PKS_OK);
+      /* A caller's nullspace target for the next 25 cycles (and its error path). */
+      assert_int_equal(pks_set_nullspace_target(c, kPksHomeQ, PKS_MAX_DOF), PKS_OK);
+      assert_int_equal(pks_set_nullspace_target(c, kPksHomeQ, 3), PKS_ERR_SIZE);
       (void)pks_status_str(PKS_ERR_NULL);
       (void)pks_profile_info(profile, &pi);
     }
+    if (i % 50 == 25) assert_int_equal(pks_clear_nullspace_target(c), PKS_OK);
   }
   assert_int_equal(pks_clear_goals(c), PKS_OK);
   assert_int_equal(pks_reset(c), PKS_OK);

@@ -104,6 +104,9 @@ static void run(const run_case_t* rc, pks_cpu_variant_t variant, record_t* rec) 
     in.gripper_events = i % 150 == 149 ? 1u : 0u;
     bud.max_units = i % 7 == 3 ? 1 + pks_rng_int(&r, 9) : 40 + pks_rng_int(&r, 400);
     bud.budget_ns = 0;
+    /* A caller's nullspace target over the middle fifth of the run (the posture then). */
+    if (i == 2 * g_cycles / 5) assert_int_equal(pks_set_nullspace_target(c, q, info.dof), PKS_OK);
+    if (i == 3 * g_cycles / 5) assert_int_equal(pks_clear_nullspace_target(c), PKS_OK);
     assert_int_equal(pks_step(c, &in, &bud, &rec->out[i]), PKS_OK);
     for (j = 0; j < info.dof; ++j) {
       q[j] += rec->out[i].qdot_rad_s[j] * cfg.period_s;
