@@ -13,6 +13,7 @@ add_library(pks_study STATIC
   src/core_adapter.cpp
   src/ik.cpp
   src/ik_target.cpp
+  src/closed_loop.cpp
   src/sim.cpp
   src/prediction.cpp
 )

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "pks/plant.hpp"
 #include "pks_robots/registry.hpp"
+#include "pks_study/closed_loop.hpp"
 #include "pks_study/controllers.hpp"
 
 namespace pks_study {
@@ -60,70 +60,41 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
 
   const double dt = 1.0 / sc.plant_hz;
   const int op_div = sc.plant_ticks_per(sc.operator_hz);
-  const int rec_div = sc.plant_ticks_per(sc.record_hz);
-  const int ctl_div = sc.plant_ticks_per(sc.control_hz);
-  const int delay_ticks = static_cast<int>(std::lround(op.delay * sc.plant_hz));
-  SimOperator oper(op, sc, sc.tasks[task], op_div * dt, mix_seed(seed, 0x09e7ULL, p, tk * 16 + at));
-
-  pks::PlantLimits L{robot.lower, robot.upper, robot.velocity, robot.joint_types, sc.accel_limit, dt};
-  Vec7 q, v = Vec7::Zero(), qdot = Vec7::Zero();
-  for (int j = 0; j < 7; ++j) q(j) = sc.start_q[j];
-  pks::Vec6 u = pks::Vec6::Zero();
-  double u_time = 0.0;
-  bool event = false;
-  std::vector<pks::Pose> seen_hist;  // every plant tick's pose, for the operator's delay
+  Vec7 q0;
+  for (int j = 0; j < 7; ++j) q0(j) = sc.start_q[j];
+  ClosedLoop loop(sc, robot, op,
+                  SimOperator(op, sc, sc.tasks[task], op_div * dt,
+                              mix_seed(seed, 0x09e7ULL, p, tk * 16 + at)),
+                  q0);
   double last_target[7] = {0, 0, 0, 0, 0, 0, 0};
   bool have_target = false;
   AttemptResult res;
   const long max_ticks = static_cast<long>(std::ceil(
       (sc.portion_timeout_s * static_cast<double>(sc.tasks[task].portions.size()) + 1.0) * sc.plant_hz));
-  for (long k = 0; k <= max_ticks; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    seen_hist.push_back(fk_pose(robot, q));
-    if (k % op_div == 0) {
-      const long idx = std::max(0L, k - delay_ticks);
-      const OperatorCommand cmd = oper.update(t, seen_hist[static_cast<size_t>(idx)]);
-      u = cmd.u;
-      u_time = t;
-      event = event || cmd.gripper_event;
-      if (cmd.done) {
-        res.samples.push_back(Sample{t, q, pks::Vec6::Zero()});
-        res.phase.push_back("done");
-        res.success = true;
-        res.duration_s = t;
-        break;
-      }
+  for (;;) {
+    const ClosedLoop::Event ev = loop.advance(max_ticks);
+    if (ev == ClosedLoop::Event::kDone || ev == ClosedLoop::Event::kTimeout) {
+      res.success = ev == ClosedLoop::Event::kDone;
+      if (!res.success) res.failed_portion = loop.oper().portion_name();
+      res.duration_s = loop.time();
     }
-    if (t - oper.portion_start() > sc.portion_timeout_s) {
-      res.samples.push_back(Sample{t, q, u});
-      res.phase.push_back(oper.phase_name());
-      res.success = false;
-      res.failed_portion = oper.portion_name();
-      res.duration_s = t;
-      break;
+    if (ev != ClosedLoop::Event::kControl) break;
+    CycleStats st;
+    loop.control(ctl.get(), &st);
+    res.search_units += st.search_units;
+    ++res.cycles;
+    res.scaled_cycles += st.nullspace_scaled ? 1 : 0;
+    if (st.has_target) {
+      bool same = have_target;
+      for (int j = 0; j < 7; ++j) same = same && st.target[j] == last_target[j];
+      res.target_switches += same ? 0 : 1;
+      for (int j = 0; j < 7; ++j) last_target[j] = st.target[j];
+      have_target = true;
     }
-    if (k % rec_div == 0) {
-      res.samples.push_back(Sample{t, q, u});
-      res.phase.push_back(oper.phase_name());
-    }
-    if (k % ctl_div == 0) {
-      CycleIn in{q.data(), v.data(), u.data(), u_time, t, event, -1};
-      CycleStats st;
-      ctl->step(in, qdot.data(), &st);
-      res.search_units += st.search_units;
-      ++res.cycles;
-      res.scaled_cycles += st.nullspace_scaled ? 1 : 0;
-      if (st.has_target) {
-        bool same = have_target;
-        for (int j = 0; j < 7; ++j) same = same && st.target[j] == last_target[j];
-        res.target_switches += same ? 0 : 1;
-        for (int j = 0; j < 7; ++j) last_target[j] = st.target[j];
-        have_target = true;
-      }
-      event = false;
-    }
-    pks::plant_step_closed<7>(L, qdot, dt, &q, &v);
   }
+  res.samples = loop.samples();
+  res.phase = loop.phases();
+  const SimOperator& oper = loop.oper();
   res.detours = oper.detours();
   res.mode_switches = oper.mode_switches();
   return res;
