@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <deque>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -24,8 +23,8 @@
 #include <thread>
 
 #include "pks/controller.hpp"
-#include "pks/plant.hpp"
 #include "pks_robots/registry.hpp"
+#include "pks_study/closed_loop.hpp"
 #include "pks_study/metrics.hpp"
 #include "pks_study/operator.hpp"
 #include "pks_study/sim.hpp"
@@ -51,14 +50,6 @@ const pks::RobotModel& robot_of(const pks_study::Scenario& sc) {
   return *m;
 }
 
-pks::Pose fk_pose(const pks::RobotModel& robot, const Vec& q) {
-  pks::Pose p;
-  double rot[9];
-  robot.fk(q.data(), p.p.data(), rot);
-  p.R = Eigen::Map<const pks::Mat3>(rot);
-  return p;
-}
-
 pks::Params controller_params(const pks_study::Scenario& sc, const Weights& w, std::uint64_t seed) {
   pks::Params p = pks::preset_params(pks::Preset::kPrediKCSLong);
   p.seed = seed;
@@ -70,81 +61,43 @@ pks::Params controller_params(const pks_study::Scenario& sc, const Weights& w, s
   return p;
 }
 
-// The core controller's PrediKCS output law with a FIXED nullspace target: the fast path
-// (eqs. 9-10), the nullspace shortening and the output guards of pks/controller.hpp, replicated
-// because the core does not let a caller impose a target. What "following an arm" means.
-class FixedTargetLaw {
+// The core controller behind the study's controller interface, so that the study's closed
+// loop (pks_study::ClosedLoop) runs it. The tuner reaches the core directly, not through the C
+// ABI, because its features need the controller's own operator model (with its belief) and
+// rollout model; the cycle itself is Controller::step, what pks_step runs.
+class CoreTwist final : public pks_study::TwistController {
  public:
-  FixedTargetLaw(const pks::Chain<N>* chain, const pks::Params& p, const Vec& last_qdot)
-      : chain_(chain), p_(p), last_(last_qdot) {}
-
-  Vec step(const Vec& q, const pks::Vec6& u, double u_time, double now, const Vec& target) {
-    const bool stale = !(now - u_time <= p_.stale_timeout_s);
-    const bool zero = !(u.squaredNorm() > 0.0);
-    pks::ChainEval<N> ev;
-    chain_->evaluate(q, p_.damping_max, p_.damping_manip_threshold, &ev);
-    Vec qdot = Vec::Zero();
-    if (stale) {
-      const double dv = p_.accel_limit * p_.period_s;
-      for (int j = 0; j < N; ++j)
-        qdot(j) = pks::plant_detail::clampd(0.0, last_(j) - dv, last_(j) + dv);
-    } else if (!zero) {
-      const Vec task = ev.P.solve(u);
-      const Vec null = ev.P.project_nullspace(p_.alpha * chain_->difference(target, q));
-      const double s = p_.nullspace_within_limits ? nullspace_scale(q, task, null) : 1.0;
-      qdot = task + s * null;
-    }
-    for (int j = 0; j < N; ++j)
-      if (!std::isfinite(qdot(j))) {
-        qdot.setZero();
-        break;
-      }
+  CoreTwist(Ctl* ctl, std::int64_t budget_steps) : ctl_(ctl), budget_(budget_steps) {}
+  void set_goals(const std::vector<pks::Pose>& goals) override {
+    if (!ctl_->operator_model().set_goals(goals.data(), static_cast<int>(goals.size())))
+      throw std::runtime_error("too many goals");
+  }
+  void step(const pks_study::CycleIn& in, double* qdot, pks_study::CycleStats* stats) override {
+    pks::StepInput<N> si;
     for (int j = 0; j < N; ++j) {
-      double lo, hi;
-      safety_box(q, j, &lo, &hi);
-      qdot(j) = pks::plant_detail::clampd(qdot(j), lo, hi);
+      si.q(j) = in.q[j];
+      si.v(j) = in.v[j];
     }
-    last_ = qdot;
-    return qdot;
+    for (int i = 0; i < 6; ++i) si.twist(i) = in.twist[i];
+    si.twist_time_s = in.twist_time_s;
+    si.now_s = in.now_s;
+    si.gripper_event = in.gripper_event;
+    pks::Budget b;
+    b.steps = in.budget_steps >= 0 ? in.budget_steps : budget_;
+    pks::StepOutput<N> o;
+    ctl_->step(si, b, &o);
+    for (int j = 0; j < N; ++j) qdot[j] = o.qdot(j);
+    if (stats == nullptr) return;
+    stats->search_units = o.search_units;
+    stats->flags = o.flags;
+    stats->nullspace_scaled = (o.flags & pks::kFlagNullspaceScaled) != 0;
+    stats->has_target = (o.flags & (pks::kFlagNoTarget | pks::kFlagZeroTwist | pks::kFlagStale)) == 0;
+    for (int j = 0; j < N; ++j) stats->target[j] = o.target(j);
   }
 
  private:
-  void safety_box(const Vec& q, int j, double* lo, double* hi) const {
-    *lo = -chain_->velocity()[j];
-    *hi = chain_->velocity()[j];
-    if (!chain_->bounded(j)) return;
-    const double plo = (chain_->lower()[j] - q(j)) / p_.period_s;
-    const double phi = (chain_->upper()[j] - q(j)) / p_.period_s;
-    *hi = pks::plant_detail::clampd(phi > 0.0 ? phi : 0.0, 0.0, *hi);
-    *lo = pks::plant_detail::clampd(plo < 0.0 ? plo : 0.0, *lo, 0.0);
-    for (int i = 0; i < 8 && *hi > 0.0 && q(j) + *hi * p_.period_s > chain_->upper()[j]; ++i)
-      *hi = std::nextafter(*hi, 0.0);
-    for (int i = 0; i < 8 && *lo < 0.0 && q(j) + *lo * p_.period_s < chain_->lower()[j]; ++i)
-      *lo = std::nextafter(*lo, 0.0);
-  }
-
-  double nullspace_scale(const Vec& q, const Vec& task, const Vec& null) const {
-    double s = 1.0;
-    if (null.isZero(0.0)) return s;
-    const double dv = p_.accel_limit * p_.period_s;
-    for (int j = 0; j < N; ++j) {
-      double lo, hi;
-      safety_box(q, j, &lo, &hi);
-      const double alo = last_(j) - dv, ahi = last_(j) + dv;
-      if (task(j) >= alo && task(j) <= ahi) {
-        lo = std::max(lo, alo);
-        hi = std::min(hi, ahi);
-      }
-      if (task(j) < lo || task(j) > hi) continue;
-      if (null(j) > 0.0) s = std::min(s, (hi - task(j)) / null(j));
-      else if (null(j) < 0.0) s = std::min(s, (lo - task(j)) / null(j));
-    }
-    return std::max(s, 0.0);
-  }
-
-  const pks::Chain<N>* chain_;
-  pks::Params p_;
-  Vec last_;
+  Ctl* ctl_;
+  std::int64_t budget_;
 };
 
 // One candidate arm at one decision.
@@ -165,65 +118,26 @@ struct RunData {
   int failures = 0;                 // the run hit the portion timeout
 };
 
-// The simulation state a fork starts from (at a control tick, before the control step).
-struct Snapshot {
-  long k = 0;
-  Vec q, v, last_qdot;
-  pks::Vec6 u = pks::Vec6::Zero();
-  double u_time = 0.0;
-  std::deque<pks::Pose> seen;  // the last delay_ticks + 1 poses, newest last
-};
-
-struct SimRates {
-  double dt = 0.01;
-  int op_div = 2, rec_div = 5, ctl_div = 10, delay_ticks = 25;
-};
-
-SimRates rates_of(const pks_study::Scenario& sc, const pks_study::OperatorParams& op) {
-  SimRates r;
-  r.dt = 1.0 / sc.plant_hz;
-  r.op_div = sc.plant_ticks_per(sc.operator_hz);
-  r.rec_div = sc.plant_ticks_per(sc.record_hz);
-  r.ctl_div = sc.plant_ticks_per(sc.control_hz);
-  r.delay_ticks = static_cast<int>(std::lround(op.delay * sc.plant_hz));
-  return r;
-}
-
-// Follows `target` from the snapshot for outcome_s seconds with the simulated operator (a copy:
-// every arm of a decision meets the same operator noise) and measures the actions.
-ArmSample follow_arm(const pks_study::Scenario& sc, const pks::RobotModel& robot,
-                     const pks::Chain<N>& chain, const pks::Params& par, const SimRates& R,
-                     const Snapshot& s0, const pks_study::SimOperator& oper0, const Vec& target,
-                     double outcome_s) {
-  pks_study::SimOperator oper = oper0;
-  Snapshot s = s0;
-  FixedTargetLaw law(&chain, par, s0.last_qdot);
-  pks::PlantLimits L{robot.lower, robot.upper, robot.velocity, robot.joint_types, sc.accel_limit, R.dt};
-  std::vector<pks_study::Sample> samples;
-  Vec qdot = Vec::Zero();
-  const long ticks = static_cast<long>(std::lround(outcome_s / R.dt));
-  for (long kk = s0.k; kk <= s0.k + ticks; ++kk) {
-    const double t = static_cast<double>(kk) * R.dt;
-    if (kk > s0.k) {
-      s.seen.push_back(fk_pose(robot, s.q));
-      if (static_cast<int>(s.seen.size()) > R.delay_ticks + 1) s.seen.pop_front();
-      if (kk % R.op_div == 0) {
-        const pks_study::OperatorCommand cmd = oper.update(t, s.seen.front());
-        s.u = cmd.u;
-        s.u_time = t;
-        if (cmd.done) {
-          samples.push_back(pks_study::Sample{t, s.q, pks::Vec6::Zero()});
-          break;
-        }
-      }
-    }
-    if (kk % R.rec_div == 0) samples.push_back(pks_study::Sample{t, s.q, s.u});
-    if (kk == s0.k + ticks) break;
-    if (kk % R.ctl_div == 0) qdot = law.step(s.q, s.u, s.u_time, t, target);
-    pks::plant_step_closed<N>(L, qdot, R.dt, &s.q, &s.v);
+// Follows `target` for outcome_s seconds from the loop's control pause (a fork: the same arm
+// state and a copy of the simulated operator with its noise stream, so every arm of a decision
+// meets the same person) with the library's own cycle (Controller::step) and the target imposed
+// (Controller::set_nullspace_target), starting from the output the arm held before this cycle;
+// measures the actions. `fork` is the controller to use (re-initialised here).
+ArmSample follow_arm(const pks_study::ClosedLoop& loop, const pks::RobotModel& robot,
+                     const pks::Params& par, const Vec& last_qdot, const Vec& target,
+                     double outcome_s, Ctl* fork) {
+  if (fork->init(par, &robot) != pks::CoreStatus::kOk) throw std::runtime_error("core init failed");
+  fork->set_last_output(last_qdot);
+  fork->set_nullspace_target(target);
+  CoreTwist law(fork, 0);
+  pks_study::ClosedLoop f = loop.fork(false);
+  const long end = f.tick() + static_cast<long>(std::lround(outcome_s / f.dt()));
+  while (f.tick() < end) {
+    f.control(&law, nullptr, 0);
+    if (f.advance(end) != pks_study::ClosedLoop::Event::kControl) break;
   }
   ArmSample a;
-  const pks_study::TrajectoryMetrics m = pks_study::measure(samples, robot);
+  const pks_study::TrajectoryMetrics m = pks_study::measure(f.samples(), robot);
   a.le = m.local_error;
   for (double e : m.errors) a.errors.push_back(static_cast<float>(e));
   return a;
@@ -233,15 +147,18 @@ ArmSample follow_arm(const pks_study::Scenario& sc, const pks::RobotModel& robot
 // `rollouts` fresh rollouts of the controller's own model from the current state (its operator
 // model with the current goal belief; eq. 21's weight is 1 for fresh rollouts). The same random
 // streams for every arm of a decision (common random numbers).
-std::vector<double> arm_features(const pks::Chain<N>& chain, const pks::Params& p,
-                                 const OpModel& op, const Vec& q0, const Vec& v0,
-                                 const Vec& target, int rollouts, const std::vector<double>& zones,
+// Each step is the search's own (PrediKCS::model_step: eqs. 9-11).
+std::vector<double> arm_features(const Ctl& ctl, const Vec& q0, const Vec& v0, const Vec& target,
+                                 int rollouts, const std::vector<double>& zones,
                                  std::uint64_t seed) {
+  const pks::Params& p = ctl.params();
+  const pks::Chain<N>& chain = ctl.chain();
+  const OpModel& op = ctl.operator_model();
+  const pks::PrediKCS<Profile>& model = ctl.predikcs();
   const int H = static_cast<int>(std::lround(p.h / p.dt));
-  const pks::PlantLimits plant = chain.plant_limits(p.accel_limit, p.plant_substep_s);
   std::vector<double> f(2 + zones.size(), 0.0);
   pks::ChainEval<N> start;
-  chain.evaluate(q0, p.damping_max, p.damping_manip_threshold, &start);
+  model.evaluate_state(q0, &start);
   for (int r = 0; r < rollouts; ++r) {
     pks::Rng rng(pks_study::mix_seed(seed, static_cast<std::uint64_t>(r)));
     const int goal = op.sample_goal(&rng);
@@ -254,10 +171,7 @@ std::vector<double> arm_features(const pks::Chain<N>& chain, const pks::Params& 
       const pks::ChainEval<N>& cur = ev[c];
       pks::ChainEval<N>& next = ev[1 - c];
       const pks::Vec6 u = op.sample_command(cur.pose, goal, &rng);
-      const Vec z = p.alpha * chain.difference(target, q);
-      const Vec qdot = cur.P.solve_with_nullspace(u, z);
-      pks::plant_step_closed<N>(plant, qdot, p.dt, &q, &v);
-      chain.evaluate(q, p.damping_max, p.damping_manip_threshold, &next);
+      model.model_step(target, cur, u, &q, &v, &next);
       const pks::Pose ideal = pks::apply_twist(cur.pose, u, p.dt);
       f[0] += g * pks::pose_sq_distance(next.pose, ideal);
       f[1] += g * next.m;
@@ -288,13 +202,10 @@ RunData collect_run(const pks_study::Scenario& sc, const pks_study::OperatorPara
   if (ctl->init(par, &robot) != pks::CoreStatus::kOk) throw std::runtime_error("core init failed");
   std::vector<pks::Pose> goals;
   for (const std::string& g : sc.goals) goals.push_back(sc.root_pose(g));
-  if (!ctl->operator_model().set_goals(goals.data(), static_cast<int>(goals.size())))
-    throw std::runtime_error("too many goals");
-  const SimRates R = rates_of(sc, op);
-  pks_study::SimOperator oper(op, sc, sc.tasks[static_cast<size_t>(task)], R.op_div * R.dt,
-                              pks_study::mix_seed(seed, 0x7e09ULL, pp, tk));
-  pks::PlantLimits L{robot.lower, robot.upper, robot.velocity, robot.joint_types, sc.accel_limit, R.dt};
   const std::int64_t budget = opt.budget_steps >= 0 ? opt.budget_steps : sc.budget_steps;
+  CoreTwist law(ctl.get(), budget);
+  law.set_goals(goals);
+  std::unique_ptr<Ctl> fork(new Ctl());  // the controller of every arm's outcome
   pks::Rng arm_rng(pks_study::mix_seed(seed, 0xa4a5ULL, pp, tk * 64 + rd));
   double sigma[N];
   for (int j = 0; j < N; ++j) {
@@ -302,87 +213,57 @@ RunData collect_run(const pks_study::Scenario& sc, const pks_study::OperatorPara
     sigma[j] = std::sqrt(par.voo_sigma_frac * range);
   }
 
-  Snapshot s;
-  for (int j = 0; j < N; ++j) s.q(j) = sc.start_q[static_cast<size_t>(j)];
-  s.v.setZero();
-  s.last_qdot.setZero();
-  Vec qdot = Vec::Zero();
-  bool event = false;
-  std::vector<pks_study::Sample> samples;
+  Vec q0;
+  for (int j = 0; j < N; ++j) q0(j) = sc.start_q[static_cast<size_t>(j)];
+  const double dt = 1.0 / sc.plant_hz;
+  pks_study::ClosedLoop loop(
+      sc, robot, op,
+      pks_study::SimOperator(op, sc, sc.tasks[static_cast<size_t>(task)],
+                             sc.plant_ticks_per(sc.operator_hz) * dt,
+                             pks_study::mix_seed(seed, 0x7e09ULL, pp, tk)),
+      q0);
   RunData out;
   int cycle = 0;
-  const long max_ticks = static_cast<long>(std::lround(opt.max_time_s / R.dt));
-  for (long k = 0; k <= max_ticks; ++k) {
-    const double t = static_cast<double>(k) * R.dt;
-    s.seen.push_back(fk_pose(robot, s.q));
-    if (static_cast<int>(s.seen.size()) > R.delay_ticks + 1) s.seen.pop_front();
-    if (k % R.op_div == 0) {
-      const pks_study::OperatorCommand cmd = oper.update(t, s.seen.front());
-      s.u = cmd.u;
-      s.u_time = t;
-      event = event || cmd.gripper_event;
-      if (cmd.done) {
-        samples.push_back(pks_study::Sample{t, s.q, pks::Vec6::Zero()});
-        break;
-      }
-    }
-    if (t - oper.portion_start() > sc.portion_timeout_s) {  // a failed attempt ends the run
-      samples.push_back(pks_study::Sample{t, s.q, s.u});
-      ++out.failures;
-      break;
-    }
-    if (k % R.rec_div == 0) samples.push_back(pks_study::Sample{t, s.q, s.u});
-    if (k % R.ctl_div == 0) {
-      s.k = k;
-      const Snapshot before = s;
-      const pks_study::SimOperator oper_before = oper;
-      const bool event_now = event;
-      pks::StepInput<N> in;
-      in.q = s.q;
-      in.v = s.v;
-      in.twist = s.u;
-      in.twist_time_s = s.u_time;
-      in.now_s = t;
-      in.gripper_event = event;
-      pks::Budget b;
-      b.steps = budget;
-      pks::StepOutput<N> o;
-      ctl->step(in, b, &o);
-      qdot = o.qdot;
-      event = false;
-      ++cycle;
-      const bool has_target = (o.flags & (pks::kFlagNoTarget | pks::kFlagZeroTwist | pks::kFlagStale)) == 0;
-      if (cycle % opt.decision_every == 0 && has_target && !event_now && t > 1.0) {
-        // The candidates: the arm the controller follows, "stay where you are", Gaussian
-        // neighbours of the followed arm (VOO's sigma) and uniform targets, half and half.
-        std::vector<Vec> arms;
-        arms.push_back(o.target);
-        arms.push_back(s.q);
-        while (static_cast<int>(arms.size()) < opt.arms) {
-          Vec x;
-          const bool gauss = arms.size() % 2 == 0;
-          for (int j = 0; j < N; ++j) {
-            if (gauss) x(j) = o.target(j) + sigma[j] * arm_rng.normal();
-            else x(j) = ctl->chain().bounded(j) ? arm_rng.uniform(robot.lower[j], robot.upper[j])
-                                                : arm_rng.uniform(-pks::kPi, pks::kPi);
-            if (ctl->chain().bounded(j)) x(j) = std::min(std::max(x(j), robot.lower[j]), robot.upper[j]);
-          }
-          arms.push_back(x);
+  const long max_ticks = static_cast<long>(std::lround(opt.max_time_s / dt));
+  for (;;) {
+    const pks_study::ClosedLoop::Event ev = loop.advance(max_ticks);
+    if (ev == pks_study::ClosedLoop::Event::kTimeout) ++out.failures;  // a failed attempt ends the run
+    if (ev != pks_study::ClosedLoop::Event::kControl) break;
+    const double t = loop.time();
+    const Vec last_qdot = loop.qdot();  // the output the arm held before this cycle
+    const bool event_now = loop.gripper_event();
+    pks_study::CycleStats st;
+    loop.control(&law, &st);
+    ++cycle;
+    if (cycle % opt.decision_every == 0 && st.has_target && !event_now && t > 1.0) {
+      const Vec followed = Eigen::Map<const Vec>(st.target);
+      // The candidates: the arm the controller follows, "stay where you are", Gaussian
+      // neighbours of the followed arm (VOO's sigma) and uniform targets, half and half.
+      std::vector<Vec> arms;
+      arms.push_back(followed);
+      arms.push_back(loop.q());
+      while (static_cast<int>(arms.size()) < opt.arms) {
+        Vec x;
+        const bool gauss = arms.size() % 2 == 0;
+        for (int j = 0; j < N; ++j) {
+          if (gauss) x(j) = followed(j) + sigma[j] * arm_rng.normal();
+          else x(j) = ctl->chain().bounded(j) ? arm_rng.uniform(robot.lower[j], robot.upper[j])
+                                              : arm_rng.uniform(-pks::kPi, pks::kPi);
+          if (ctl->chain().bounded(j)) x(j) = std::min(std::max(x(j), robot.lower[j]), robot.upper[j]);
         }
-        DecisionSample d;
-        const std::uint64_t dseed = pks_study::mix_seed(seed, 0xdec15ULL, pp * 1000003ULL + tk, rd * 100000ULL + static_cast<std::uint64_t>(cycle));
-        for (const Vec& a : arms) {
-          ArmSample as = follow_arm(sc, robot, ctl->chain(), par, R, before, oper_before, a, opt.outcome_s);
-          as.f = arm_features(ctl->chain(), par, ctl->operator_model(), before.q, before.v, a,
-                              opt.rollouts, opt.zones, dseed);
-          d.arms.push_back(std::move(as));
-        }
-        out.decisions.push_back(std::move(d));
+        arms.push_back(x);
       }
-      s.last_qdot = qdot;
+      DecisionSample d;
+      const std::uint64_t dseed = pks_study::mix_seed(seed, 0xdec15ULL, pp * 1000003ULL + tk, rd * 100000ULL + static_cast<std::uint64_t>(cycle));
+      for (const Vec& a : arms) {
+        ArmSample as = follow_arm(loop, robot, par, last_qdot, a, opt.outcome_s, fork.get());
+        as.f = arm_features(*ctl, loop.q(), loop.v(), a, opt.rollouts, opt.zones, dseed);
+        d.arms.push_back(std::move(as));
+      }
+      out.decisions.push_back(std::move(d));
     }
-    pks::plant_step_closed<N>(L, qdot, R.dt, &s.q, &s.v);
   }
+  const std::vector<pks_study::Sample>& samples = loop.samples();
   const pks_study::TrajectoryMetrics m = pks_study::measure(samples, robot);
   out.base_le = m.local_error;
   out.base_errors = m.errors;
