@@ -279,6 +279,22 @@ static void run_random(void** s) {
           for (j = 0; j < 3; ++j) assert_true(isfinite(pose.pos_m[j]));
           for (j = 0; j < 6 * PKS_MAX_DOF; ++j) assert_true(isfinite(J[j]));
           assert_true(isfinite(m) && m >= 0.0);
+        } else if (v < 0.073) {
+          /* A caller's nullspace target anywhere within the limits in use (or, now and then,
+           * one past a limit: refused, nothing changes), or the algorithm's own again. */
+          double t[PKS_MAX_DOF];
+          const int bad = pks_rng_uniform(&r) < 0.2;
+          for (j = 0; j < PKS_MAX_DOF; ++j)
+            t[j] = info.joint_type[j] == PKS_JOINT_CONTINUOUS
+                       ? pks_rng_range(&r, -6.0, 6.0)
+                       : pks_rng_range(&r, info.limits[j].lower, info.limits[j].upper);
+          if (bad) t[0] = info.joint_type[0] == PKS_JOINT_CONTINUOUS ? NAN : info.limits[0].upper + 0.1;
+          st = pks_set_nullspace_target(c, t, PKS_MAX_DOF);
+          if (st != (bad ? (isnan(t[0]) ? PKS_ERR_NOT_FINITE : PKS_ERR_JOINT_OUT_OF_RANGE) : PKS_OK))
+            fail_at("pks_set_nullspace_target status", cyc, episode);
+          if (st != PKS_OK) ++episode_errors, ++errors;
+        } else if (v < 0.075) {
+          assert_int_equal(pks_clear_nullspace_target(c), PKS_OK);
         }
       }
     }
