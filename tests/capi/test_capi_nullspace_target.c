@@ -403,6 +403,43 @@ static void test_clear_restores(void** s) {
   }
 }
 
+/* PrediKCS's own law is the imposed one: a controller that is handed, each cycle, the target a
+ * twin PrediKCS follows (its q_target_rad, or none while the twin has none) steps bit for bit
+ * like the twin, through the executor, law_damping, the pull's cap and the change limit
+ * (PKS_PRESET_PREDIKCS) as through the paper's law (PKS_PRESET_PREDIKCS_LONG). */
+static void test_same_law_as_predikcs(void** s) {
+  static const pks_preset_t presets[] = {PKS_PRESET_PREDIKCS_LONG, PKS_PRESET_PREDIKCS,
+                                         PKS_PRESET_PREDIKCS_ON_ROBOT};
+  int k;
+  (void)s;
+  for (k = 0; k < (int)(sizeof(presets) / sizeof(presets[0])); ++k) {
+    pks_config_t cfg;
+    pks_controller_t* twin = make_on(&g_a, presets[k], &cfg);
+    pks_controller_t* c = make_on(&g_b, presets[k], NULL);
+    double q[PKS_MAX_DOF], t[PKS_MAX_DOF];
+    int i, j, imposed = 0, has = 0;
+    memcpy(q, kPksHomeQ, sizeof(q));
+    for (i = 0; i < 120; ++i) {
+      pks_input_t in = pks_input_at(q, i % 40 < 20 ? 0.05 : -0.04, 0.1 * (i + 1));
+      pks_output_t ot, oc;
+      in.twist_ang_rad_s[(i / 30) % 3] = 0.15;
+      ot = step_ok(twin, &in, 60);
+      has = (ot.flags & PKS_FLAG_NO_TARGET) == 0;
+      if (has) {
+        memcpy(t, ot.q_target_rad, sizeof(t));
+        assert_int_equal(pks_set_nullspace_target(c, t, PKS_MAX_DOF), PKS_OK);
+        ++imposed;
+      } else {
+        assert_int_equal(pks_clear_nullspace_target(c), PKS_OK);
+      }
+      oc = step_ok(c, &in, 60);
+      assert_memory_equal(&ot, &oc, sizeof(ot));
+      for (j = 0; j < PKS_MAX_DOF; ++j) q[j] += ot.qdot_rad_s[j] * cfg.period_s;
+    }
+    assert_true(imposed > 60);
+  }
+}
+
 /* pks_init forgets an imposed target (the same memory, a new controller). */
 static void test_init_forgets(void** s) {
   pks_controller_t* c = make_on(&g_a, PKS_PRESET_MIN_NORM, NULL);
@@ -424,7 +461,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_inputs),      cmocka_unit_test(test_reentrant),
       cmocka_unit_test(test_target_followed), cmocka_unit_test(test_clear_restores),
-      cmocka_unit_test(test_init_forgets),
+      cmocka_unit_test(test_same_law_as_predikcs), cmocka_unit_test(test_init_forgets),
   };
   int rc;
   if (pks_block_alloc(&g_a, PKS_CONTROLLER_SIZE_DESKTOP) != 0 ||
