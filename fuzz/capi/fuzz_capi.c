@@ -333,6 +333,39 @@ static void op_queries(model_t* m, pks_fuzz_src_t* s) {
   note(m, st);
 }
 
+/* A caller's nullspace target (pks_set_nullspace_target): positions from anywhere, NaN and
+ * infinities included, to the limits' edges and past them (no margin for a target), a NULL
+ * array or a wrong count; or pks_clear_nullspace_target. Every step after it keeps every
+ * guarantee the checker holds, target or not. */
+static void op_target(model_t* m, pks_fuzz_src_t* s) {
+  double t[PKS_MAX_DOF];
+  const uint8_t how = fz_u8(s);
+  int32_t n = PKS_MAX_DOF;
+  pks_status_t want = PKS_OK, st;
+  int j;
+  if ((how & 7) == 0) {
+    st = pks_clear_nullspace_target(m->ctl);
+    PKS_FUZZ_CHECK(st == PKS_OK, "clear target");
+    return;
+  }
+  for (j = 0; j < PKS_MAX_DOF; ++j) t[j] = step_q(m, j, (uint8_t)(fz_u8(s) % 6), s);
+  if (how & 0x08) t[fz_u8(s) % PKS_MAX_DOF] = fz_special(s);
+  if ((how & 0x30) == 0x30) n = fz_int(s, -2, PKS_MAX_DOF + 2);
+  if ((how & 0xc0) == 0xc0) want = PKS_ERR_NULL;
+  else if (n != PKS_MAX_DOF) want = PKS_ERR_SIZE;
+  for (j = 0; j < PKS_MAX_DOF && want == PKS_OK; ++j)
+    if (!isfinite(t[j])) want = PKS_ERR_NOT_FINITE;
+  for (j = 0; j < PKS_MAX_DOF && want == PKS_OK; ++j) {
+    const pks_joint_limits_t* l = &m->info.limits[j];
+    if (m->info.joint_type[j] == PKS_JOINT_CONTINUOUS ? !(fabs(t[j]) <= PKS_CONTINUOUS_Q_MAX_RAD)
+                                                      : !(t[j] >= l->lower && t[j] <= l->upper))
+      want = PKS_ERR_JOINT_OUT_OF_RANGE;
+  }
+  st = pks_set_nullspace_target(m->ctl, want == PKS_ERR_NULL ? NULL : t, n);
+  PKS_FUZZ_CHECK(st == want, "pks_set_nullspace_target status");
+  note(m, st);
+}
+
 static void op_nulls(model_t* m, pks_fuzz_src_t* s) {
   pks_input_t in;
   pks_output_t out;
@@ -505,6 +538,10 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         op_goals(&m, s);
         break;
       case 9:
+        if (op & 0x10) { /* (bit 4: unused by the other ops) */
+          op_target(&m, s);
+          break;
+        }
         st = pks_clear_goals(m.ctl);
         PKS_FUZZ_CHECK(st == PKS_OK, "clear");
         break;
