@@ -141,7 +141,7 @@ ros-jitter: build
 embedded: build
 	@tools/deps.sh embedded
 	/usr/bin/python3 embedded/run.py --build $(BUILD)/embedded --host-bin $(BUILD)/bin \
-		--plugin $(BUILD)/lib/pks-qemu-icount.so --jobs $(JOBS) --report docs/embedded.md
+		--plugin $(BUILD)/lib/pks-qemu-icount.so --jobs $(JOBS) --report docs/embedded.md --check-goals
 
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)

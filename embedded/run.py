@@ -34,17 +34,23 @@ ROOT = os.path.dirname(HERE)
 # The marker functions of firmware/main.cpp, in the plugin's mark order (0 = begin, then one end
 # marker per pks_scenario::Call).
 CALLS = ["pks_config_default", "pks_init", "pks_set_goals", "pks_fk", "pks_step(budget)",
-         "pks_step(fast path)", "pks_search(1 unit)", "pks_get_diagnostics"]
+         "pks_step(fast path)", "pks_search(1 unit)", "pks_get_diagnostics",
+         "pks_step(budget, sns)", "pks_step(fast path, sns)", "pks_search(1 unit, sns)"]
 MARKS = ["fw_mark_begin", "fw_mark_end_config", "fw_mark_end_init", "fw_mark_end_goals",
          "fw_mark_end_fk", "fw_mark_end_step", "fw_mark_end_fast", "fw_mark_end_unit",
-         "fw_mark_end_diag"]
+         "fw_mark_end_diag", "fw_mark_end_step_sns", "fw_mark_end_fast_sns",
+         "fw_mark_end_unit_sns"]
 FAST, UNIT, STEP = 5, 6, 4  # indexes into CALLS
+# The same calls in the runs of the recommended preset (PKS_PRESET_PREDIKCS: the executor on).
+STEP_SNS, FAST_SNS, UNIT_SNS = 8, 9, 10
+SNS_CALLS = (STEP_SNS, FAST_SNS, UNIT_SNS)
 
 GOALS = {
     "ram": 128 * 1024,      # bytes: controller memory + stack of the mcu controller
     "flash": 128 * 1024,    # bytes: the library's code and constants (with what it pulls in)
     "stack": 4 * 1024,      # bytes: deepest public call
-    "fast": 10000,          # instructions: one fast-path pks_step
+    "fast": 10000,          # instructions: one fast-path pks_step (the executor off)
+    "fast_sns": 12000,      # instructions: one fast-path pks_step, recommended preset (executor on)
 }
 UNIT_KINDS = {"R": "rollout step", "C": "rollout step that completes an arm (and scores it)",
               "E": "re-evaluation of a stored arm", "O": "VOO draw of a new arm, or a skipped slot"}
@@ -229,11 +235,14 @@ def compare(target, host):
     return first is None, len(a), first, diff
 
 
-def split_matches_budget(text):
+def split_matches_budget(text, budget_tag="B", split_tag="S"):
     """The two runs of the scenario (one pks_step(budget) per cycle, or pks_step + one-unit
-    searches) must print the same cycle records and counters."""
-    b = [l[2:] for l in compared_lines(text) if l.startswith("B c ") or l.startswith("B diag")]
-    s = [l[2:] for l in compared_lines(text) if l.startswith("S c ") or l.startswith("S diag")]
+    searches) must print the same cycle records and counters; tags "B"/"S" for the long-horizon
+    preset, "b"/"s" for the recommended one."""
+    b = [l[2:] for l in compared_lines(text)
+         if l.startswith(budget_tag + " c ") or l.startswith(budget_tag + " diag")]
+    s = [l[2:] for l in compared_lines(text)
+         if l.startswith(split_tag + " c ") or l.startswith(split_tag + " diag")]
     return len(b) > 0 and b == s, len(b)
 
 
@@ -472,21 +481,26 @@ def instruction_counts(build, text):
             total = int(p[1])
         else:
             per[int(p[0]) - 1].append(int(p[1]))
-    # The split run prints one character per search unit: what the unit did.
-    kinds = "".join(l.split()[3] if len(l.split()) > 3 else ""
-                    for l in text.splitlines() if l.startswith("S k "))
-    units = collections.defaultdict(list)
-    for k, n in zip(kinds, per.get(UNIT, [])):
-        units[k].append(n)
-    if len(kinds) != len(per.get(UNIT, [])):
-        fail(f"{len(kinds)} unit records but {len(per.get(UNIT, []))} counted search units")
-    return {"per": per, "units": units, "total": total}
+    # The split runs print one character per search unit: what the unit did.
+    res = {"per": per, "total": total}
+    for tag, call, key in (("S", UNIT, "units"), ("s", UNIT_SNS, "units_sns")):
+        kinds = "".join(l.split()[3] if len(l.split()) > 3 else ""
+                        for l in text.splitlines() if l.startswith(tag + " k "))
+        units = collections.defaultdict(list)
+        for k, n in zip(kinds, per.get(call, [])):
+            units[k].append(n)
+        if len(kinds) != len(per.get(call, [])):
+            fail(f"{len(kinds)} unit records but {len(per.get(call, []))} counted search units ({tag})")
+        res[key] = units
+    return res
 
 
-def profile(build, elf, kind, top=12):
+def profile(build, elf, kind, top=12, worst=False):
+    """Shares of the instructions by function: over every call of `kind`, or (worst) over its
+    single most expensive call; [(function, share)], and the instructions attributed."""
     path = os.path.join(build, "profile.txt")
     if not os.path.exists(path):
-        return []
+        return [], 0
     syms = demangled_sizes(elf)
     starts = [s[0] for s in syms]
 
@@ -497,11 +511,14 @@ def profile(build, elf, kind, top=12):
         return "?"
     c = collections.Counter()
     for line in open(path):
-        m, a, n = line.split()
+        p = line.split()
+        if (p[0] == "w") != worst:
+            continue
+        m, a, n = p[-3:]
         if int(m) - 1 == kind:
             c[name(int(a, 16))] += int(n)
     tot = sum(c.values())
-    return [(n, v / tot) for n, v in c.most_common(top)] if tot else []
+    return ([(n, v / tot) for n, v in c.most_common(top)] if tot else []), tot
 
 
 def stats(v):
@@ -532,6 +549,9 @@ def main():
     ap.add_argument("--check-goals", action="store_true")
     ap.add_argument("--max-fast-insns", type=int, default=GOALS["fast"],
                     help="worst fast-path instructions --check-goals accepts (the goal: 10000)")
+    ap.add_argument("--max-fast-sns-insns", type=int, default=GOALS["fast_sns"],
+                    help="worst fast-path instructions of the recommended preset (SNS on) "
+                         "--check-goals accepts (the goal: 12000)")
     ap.add_argument("--report", help="write the markdown report here (docs/embedded.md)")
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
@@ -557,12 +577,15 @@ def main():
     split_ok, nrec = split_matches_budget(target)
     if not split_ok:
         fail("the split run (fast path + one-unit searches) differs from the budget run")
+    split_ok, nrec_sns = split_matches_budget(target, "b", "s")
+    if not split_ok:
+        fail("the split run of the recommended preset (executor on) differs from its budget run")
     if "PASS scenario" not in target:
         fail("the scenario's own checks failed")
 
     # Measurements.
     M = argparse.Namespace()
-    M.nlines, M.same_host, M.hdiff, M.nrec = nlines, same_host, hdiff, nrec
+    M.nlines, M.same_host, M.hdiff, M.nrec, M.nrec_sns = nlines, same_host, hdiff, nrec, nrec_sns
     M.sizes, M.members = parse_map(os.path.join(args.build, "pks-firmware.map"))
     flash_sections = (".isr_vector", ".text", ".ARM.exidx", ".ARM.extab", ".init_array", ".data")
     M.flash = {o: sum(v for (sec, ow), v in M.sizes.items() if ow == o and sec in flash_sections)
@@ -596,6 +619,11 @@ def main():
     worst = lambda b: max(v[0] for v in b.values())
     M.stack_kcs = max(worst(M.bounds[2]), M.worst_meas)
     M.stack_mcu = max(worst(M.bounds[1]), M.worst_meas)
+    # The recommended preset's runs (the executor on): the static bound of the mcu profile with
+    # PrediKCS (its call graph includes the executor, on the fast path and in the rollouts) and
+    # what those runs' calls measured.
+    M.worst_meas_sns = max([v[0] for i, v in M.meas.items() if i in SNS_CALLS] or [0])
+    M.stack_sns = max(worst(M.bounds[2]), M.worst_meas_sns)
     M.ic = instruction_counts(args.build, target) if args.plugin else None
 
     M.checks = [
@@ -605,8 +633,12 @@ def main():
         ("stack, deepest public call (mcu, PrediKCS)", M.stack_kcs, GOALS["stack"], "bytes"),
         ("stack, deepest public call (mcu, any algorithm)", M.stack_mcu, GOALS["stack"], "bytes"),
     ]
+    M.checks.append(("stack, deepest public call (mcu, recommended preset, SNS on)", M.stack_sns,
+                     GOALS["stack"], "bytes"))
     if M.ic:
         M.checks.append(("fast path, worst call", max(M.ic["per"][FAST]), GOALS["fast"], "instructions"))
+        M.checks.append(("fast path with SNS on (recommended preset), worst call",
+                         max(M.ic["per"][FAST_SNS]), GOALS["fast_sns"], "instructions"))
     for name, v, goal, unit in M.checks:
         print(f"embedded: {'ok  ' if v <= goal else 'MISS'} {name}: {v} {unit} (goal {goal})")
 
@@ -618,7 +650,9 @@ def main():
         # What the scenario's configuration must meet; the fast path against --max-fast-insns.
         limits = {"RAM of the mcu controller (PrediKCS)": GOALS["ram"], "library flash": GOALS["flash"],
                   "stack, deepest public call (mcu, PrediKCS)": GOALS["stack"],
-                  "fast path, worst call": args.max_fast_insns}
+                  "stack, deepest public call (mcu, recommended preset, SNS on)": GOALS["stack"],
+                  "fast path, worst call": args.max_fast_insns,
+                  "fast path with SNS on (recommended preset), worst call": args.max_fast_sns_insns}
         missed = [(n, v, limits[n]) for n, v, _, _ in M.checks if n in limits and v > limits[n]]
         if missed:
             fail("goals missed: " + ", ".join(f"{n} {v} > {lim}" for n, v, lim in missed))
@@ -637,6 +671,8 @@ def write_report(args, target, elf, M):
     units = int(run_line.split(" units ")[1].split()[0])
     diag = next(l for l in lines if l.startswith("B diag "))
     reached = next(l for l in lines if l.startswith("B operator "))
+    diag_sns = next(l for l in lines if l.startswith("b diag "))
+    reached_sns = next(l for l in lines if l.startswith("b operator "))
     L = []
     w = L.append
     w("<!-- generated by `make embedded` (embedded/run.py); do not edit -->")
@@ -674,12 +710,19 @@ def write_report(args, target, elf, M):
     w("  It runs twice: with one `pks_step(budget)` per cycle, and with `pks_step` without budget")
     w("  followed by one-unit `pks_search` calls (to measure the fast path and each unit alone);")
     w(f"  both print the same {M.nrec} records.")
+    w("- Then the same two runs with the recommended preset, `PKS_PRESET_PREDIKCS` (on the mcu")
+    w("  profile as it comes: Saturation in the Null Space in the fast path and in the rollouts,")
+    w("  damped least squares with lambda 0.03, the gamepad operator model, the nullspace pull's")
+    w("  speed and change limits, commitment to a plan), tagged `b`/`s` in the output; they print")
+    w(f"  the same {M.nrec_sns} records, and their calls are measured apart (`..., sns` below).")
     refused = [l.split("refused ")[1] for l in lines if l.startswith("R refused ")]
     w("- The mcu profile holds the long-horizon preset exactly (7 rollouts of 15 steps, 5 stored")
     w("  states); `pks_init` refuses more with `PKS_ERR_CONFIG_EXCEEDS_PROFILE` (-301), checked on")
     w("  the target: " + "; ".join(f"`{r.split(':')[0]}` gives {r.split(': ')[1]}" for r in refused) + ".")
     w(f"- Outcome: operator {reached.split('operator ')[1].split(' belief')[0]};")
     w("  " + diag.split("diag ")[1] + ".")
+    w(f"  With the recommended preset: operator {reached_sns.split('operator ')[1].split(' belief')[0]};")
+    w("  " + diag_sns.split("diag ")[1] + ".")
     w("")
     w("## Bit-identical to the host")
     w("")
@@ -786,21 +829,26 @@ def write_report(args, target, elf, M):
         w("")
         w("| unit | count | min | mean | median | max |")
         w("| --- | ---: | ---: | ---: | ---: | ---: |")
-        for k in "RCEO":
-            v = ic["units"].get(k)
-            if v:
-                st = stats(v)
-                w(f"| {UNIT_KINDS[k]} | {st['n']:,} | {st['min']:,} | {st['mean']:,.0f} | {st['median']:,.0f} | {st['max']:,} |")
+        for key, suffix in (("units", ""), ("units_sns", " (recommended preset, SNS on)")):
+            for k in "RCEO":
+                v = ic[key].get(k)
+                if v:
+                    st = stats(v)
+                    w(f"| {UNIT_KINDS[k]}{suffix} | {st['n']:,} | {st['min']:,} | {st['mean']:,.0f} | {st['median']:,.0f} | {st['max']:,} |")
         w("")
-        w(f"The whole run (both passes, stack painting included): {ic['total']:,} instructions.")
+        w(f"The whole run (all four passes, stack painting included): {ic['total']:,} instructions.")
         w("")
-        for kind, title in ((FAST, "the fast path (`pks_step` without search) spends"),
-                            (UNIT, "the search units spend")):
-            prof = profile(args.build, elf, kind)
+        for kind, worst, title in (
+                (FAST, False, "the fast path (`pks_step` without search) spends its"),
+                (FAST_SNS, False, "the fast path with SNS on (recommended preset) spends its"),
+                (FAST_SNS, True, "the worst fast-path call with SNS on (recommended preset) spent its"),
+                (UNIT, False, "the search units spend their"),
+                (UNIT_SNS, False, "the search units with SNS on (recommended preset) spend their")):
+            prof, tot = profile(args.build, elf, kind, worst=worst)
             if not prof:
                 continue
-            w(f"Where {title} their instructions, by function after inlining:" if kind == UNIT
-              else f"Where {title} its instructions, by function after inlining:")
+            w(f"Where {title} instructions, by function after inlining"
+              + (f" ({tot:,} instructions):" if worst else ":"))
             w("")
             w("| function | share |")
             w("| --- | ---: |")

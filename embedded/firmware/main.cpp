@@ -32,6 +32,9 @@ FW_MARK(fw_mark_end_step)
 FW_MARK(fw_mark_end_fast)
 FW_MARK(fw_mark_end_unit)
 FW_MARK(fw_mark_end_diag)
+FW_MARK(fw_mark_end_step_sns)
+FW_MARK(fw_mark_end_fast_sns)
+FW_MARK(fw_mark_end_unit_sns)
 #undef FW_MARK
 }
 
@@ -44,7 +47,8 @@ extern "C" {
 extern void (*const fw_end_marks[kCalls])(void);
 __attribute__((used)) void (*const fw_end_marks[kCalls])(void) = {
     fw_mark_end_config, fw_mark_end_init, fw_mark_end_goals, fw_mark_end_fk,
-    fw_mark_end_step,   fw_mark_end_fast, fw_mark_end_unit,  fw_mark_end_diag};
+    fw_mark_end_step,   fw_mark_end_fast, fw_mark_end_unit,  fw_mark_end_diag,
+    fw_mark_end_step_sns, fw_mark_end_fast_sns, fw_mark_end_unit_sns};
 }
 namespace {
 

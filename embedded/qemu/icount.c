@@ -6,7 +6,8 @@
  * FILE, N being the instructions executed since the last begin marker. At exit, "total N".
  * With profile=FILE, the instructions of the bracketed windows are also attributed to the
  * translation blocks they ran in: at exit FILE gets lines "i ADDR N" (end marker i, block start
- * address, instructions), for the report's per-function breakdown.
+ * address, instructions), for the report's per-function breakdown, and, for each end marker,
+ * lines "w i ADDR N" of its single most expensive window (where the worst call went).
  *
  * Counting: every translation block adds its instruction count to a counter when it starts
  * (an inline add: exact for blocks that run to their end, which is every block here, since the
@@ -39,6 +40,11 @@ static uint64_t* g_window;             /* kSlots: this window's instructions per
 static uint32_t* g_touched;            /* kSlots: blocks touched in this window */
 static size_t g_ntouched;
 static uint64_t* g_totals[kMaxMarks];  /* kSlots each, allocated on first use */
+/* The most expensive window of each end marker: its instructions and its blocks. */
+static uint64_t g_worst_n[kMaxMarks];
+static size_t g_worst_len[kMaxMarks];
+static uint32_t* g_worst_slot[kMaxMarks];
+static uint64_t* g_worst_cnt[kMaxMarks];
 
 static void on_block(unsigned int vcpu, void* udata) {
   (void)vcpu;
@@ -48,8 +54,22 @@ static void on_block(unsigned int vcpu, void* udata) {
   g_window[slot] += v & 0xffu;
 }
 
-static void commit_window(size_t mark) {
+static void commit_window(size_t mark, uint64_t n) {
   if (g_totals[mark] == NULL) g_totals[mark] = calloc(kSlots, sizeof(uint64_t));
+  if (mark != 0 && n > g_worst_n[mark]) {
+    uint32_t* ws = realloc(g_worst_slot[mark], (g_ntouched + 1) * sizeof(uint32_t));
+    uint64_t* wc = realloc(g_worst_cnt[mark], (g_ntouched + 1) * sizeof(uint64_t));
+    if (ws != NULL) g_worst_slot[mark] = ws;
+    if (wc != NULL) g_worst_cnt[mark] = wc;
+    if (ws != NULL && wc != NULL) {
+      for (size_t k = 0; k < g_ntouched; ++k) {  /* bound: blocks touched */
+        ws[k] = g_touched[k];
+        wc[k] = g_window[g_touched[k]];
+      }
+      g_worst_len[mark] = g_ntouched;
+      g_worst_n[mark] = n;
+    }
+  }
   for (size_t k = 0; k < g_ntouched; ++k) {  /* bound: blocks touched */
     const uint32_t slot = g_touched[k];
     if (g_totals[mark] != NULL) g_totals[mark][slot] += g_window[slot];
@@ -63,10 +83,10 @@ static void on_mark(unsigned int vcpu, void* udata) {
   const uintptr_t i = (uintptr_t)udata;
   if (i == 0) {
     g_begin_at = g_insns;
-    if (g_prof != NULL) commit_window(0); /* instructions outside any window */
+    if (g_prof != NULL) commit_window(0, 0); /* instructions outside any window */
   } else {
     fprintf(g_out, "%u %" PRIu64 "\n", (unsigned)i, g_insns - g_begin_at);
-    if (g_prof != NULL) commit_window(i);
+    if (g_prof != NULL) commit_window(i, g_insns - g_begin_at);
   }
 }
 
@@ -98,6 +118,9 @@ static void at_exit(qemu_plugin_id_t id, void* udata) {
     for (size_t k = 0; k < kSlots; ++k)  /* bound: kSlots */
       if (g_totals[m][k] != 0)
         fprintf(g_prof, "%u %#" PRIx64 " %" PRIu64 "\n", (unsigned)m, (uint64_t)k * 2, g_totals[m][k]);
+    for (size_t k = 0; k < g_worst_len[m]; ++k)  /* bound: blocks of the worst window */
+      fprintf(g_prof, "w %u %#" PRIx64 " %" PRIu64 "\n", (unsigned)m,
+              (uint64_t)g_worst_slot[m][k] * 2, g_worst_cnt[m][k]);
   }
   fclose(g_prof);
 }

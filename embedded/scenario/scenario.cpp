@@ -22,6 +22,9 @@ const char* call_name(Call c) {
     case Call::kFast: return "pks_step(fast path)";
     case Call::kUnit: return "pks_search(1 unit)";
     case Call::kDiag: return "pks_get_diagnostics";
+    case Call::kStepSns: return "pks_step(budget, sns)";
+    case Call::kFastSns: return "pks_step(fast path, sns)";
+    case Call::kUnitSns: return "pks_search(1 unit, sns)";
     case Call::kCount: break;
   }
   return "?";
@@ -191,15 +194,21 @@ int check(const Hooks& h, bool ok, const char* what, std::int64_t value) {
   return 1;
 }
 
-// One run; `tag` is "B" (budget) or "S" (split).
-int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size, bool split) {
-  const char* tag = split ? "S" : "B";
+// One run; `tag` is "B" (budget) or "S" (split), "b" or "s" with the recommended preset
+// (sns: the executor on).
+int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size, bool split,
+             bool sns) {
+  const char* tag = sns ? (split ? "s" : "b") : (split ? "S" : "B");
+  const Call step_call = sns ? Call::kStepSns : Call::kStep;
+  const Call fast_call = sns ? Call::kFastSns : Call::kFast;
+  const Call unit_call = sns ? Call::kUnitSns : Call::kUnit;
   int fails = 0;
   pks_config_t cfg;
   pks_status_t st;
   {
     Bracket b(h, Call::kConfig);
-    st = pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper");
+    st = pks_config_default(&cfg, sns ? PKS_PRESET_PREDIKCS : PKS_PRESET_PREDIKCS_LONG,
+                            "fetch_gripper");
   }
   fails += check(h, st == PKS_OK, "pks_config_default", st);
   cfg.profile = PKS_PROFILE_MCU;
@@ -209,7 +218,10 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
     Bracket b(h, Call::kInit);
     st = pks_init(mem, mem_size, &cfg, &ctl);
   }
-  fails += check(h, st == PKS_OK, "pks_init (mcu profile, long-horizon preset)", st);
+  fails += check(h, st == PKS_OK,
+                 sns ? "pks_init (mcu profile, recommended preset)"
+                     : "pks_init (mcu profile, long-horizon preset)",
+                 st);
   if (st != PKS_OK) return fails;
   {
     Bracket b(h, Call::kGoals);
@@ -231,7 +243,8 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
   const pks::PlantLimits arm = {lower, upper, vmax, types, cfg.accel_limit_rad_s2, 0.01};
 
   Line(h).s(tag).s(" run ").s(split ? "split" : "budget").s(" cycles ").i(s.cycles)
-      .s(" units ").i(s.units).s(" period ").x(cfg.period_s).end();
+      .s(" units ").i(s.units).s(" period ").x(cfg.period_s).s(" sns ").i(cfg.sns)
+      .s(" rollout_executor ").i(cfg.predikcs.rollout_executor).end();
 
   pks::VecN<N> q, v;
   for (int j = 0; j < N; ++j) {  // bound: N joints
@@ -271,12 +284,12 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
     char kinds[512];
     int nk = 0;
     if (!split) {
-      Bracket b(h, Call::kStep);
+      Bracket b(h, step_call);
       st = pks_step(ctl, &in, &budget, &out);
       units = out.search_units;
     } else {
       {
-        Bracket b(h, Call::kFast);
+        Bracket b(h, fast_call);
         st = pks_step(ctl, &in, &none, &out);
       }
       units = out.search_units;
@@ -285,7 +298,7 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
         std::int64_t spent = 0;
         pks_status_t su;
         {
-          Bracket b(h, Call::kUnit);
+          Bracket b(h, unit_call);
           su = pks_search(ctl, &one, &spent);
         }
         fails += check(h, su == PKS_OK && spent == 1, "pks_search(1 unit)", su);
@@ -311,7 +324,7 @@ int run_once(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size,
         .s(" q ").xs(in.q_rad, N).s(" qd ").xs(out.qdot_rad_s, N)
         .s(" tg ").xs(out.q_target_rad, N).s(" tw ").xs(in.twist_lin_m_s, 3).s(",")
         .xs(in.twist_ang_rad_s, 3).end();
-    if (split) Line(h).s("S k ").i(k).s(" ").s(kinds).end();
+    if (split) Line(h).s(tag).s(" k ").i(k).s(" ").s(kinds).end();
 
     pks::VecN<N> qdot;
     for (int j = 0; j < N; ++j) qdot(j) = out.qdot_rad_s[j];  // bound: N joints
@@ -367,8 +380,10 @@ int run(const Settings& s, const Hooks& h, void* mem, std::size_t mem_size) {
   Line(h).s("predikcs ").s(pks_version_string()).s(" scenario: fetch_gripper, mcu profile, "
                                                    "PrediKCS long horizon").end();
   fails += check_profile_refusals(h, mem, mem_size);
-  if (s.run_budget) fails += run_once(s, h, mem, mem_size, false);
-  if (s.run_split) fails += run_once(s, h, mem, mem_size, true);
+  if (s.run_budget) fails += run_once(s, h, mem, mem_size, false, false);
+  if (s.run_split) fails += run_once(s, h, mem, mem_size, true, false);
+  if (s.run_sns && s.run_budget) fails += run_once(s, h, mem, mem_size, false, true);
+  if (s.run_sns && s.run_split) fails += run_once(s, h, mem, mem_size, true, true);
   Line(h).s(fails == 0 ? "PASS" : "FAIL").s(" scenario checks failed: ").i(fails).end();
   return fails;
 }

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The closed-loop scenario that runs on the Cortex-M7 firmware and, unchanged, on the host: a
 // simulated operator drives the Fetch arm (tip gripper_link) through four goals with PrediKCS
-// (the paper's long-horizon preset, mcu profile) searching under a per-cycle unit budget; the
-// arm is pks::plant_step_closed, the library's own acceleration-limited plant model.
+// (mcu profile) searching under a per-cycle unit budget; the arm is pks::plant_step_closed, the
+// library's own acceleration-limited plant model. It runs with two configurations: the paper's
+// long-horizon preset (the executor off), and the recommended preset PKS_PRESET_PREDIKCS
+// (Saturation in the Null Space in the fast path and the rollouts, damped least squares).
 //
 // Everything the scenario prints is a deterministic function of the library's arithmetic:
 // doubles appear as the hex of their bits, so two runs agree line for line exactly when they
@@ -24,6 +26,10 @@ enum class Call : int {
   kFast,        // pks_step with no search budget: the fast path alone
   kUnit,        // pks_search of exactly one unit
   kDiag,        // pks_get_diagnostics
+  // The same three calls of the recommended preset's runs (the executor on): measured apart.
+  kStepSns,     // pks_step with the cycle's whole search budget
+  kFastSns,     // pks_step with no search budget: the fast path alone, executor included
+  kUnitSns,     // pks_search of exactly one unit (rollouts through the executor)
   kCount
 };
 const char* call_name(Call c);
@@ -44,6 +50,9 @@ struct Settings {
   // resumable unit by unit, so both runs must print the same cycle records.
   bool run_budget = true;
   bool run_split = true;
+  // Both runs once more with the recommended preset PKS_PRESET_PREDIKCS (the executor on),
+  // tagged "b" (budget) and "s" (split) instead of "B" and "S".
+  bool run_sns = true;
 };
 
 // Runs the scenario in `mem` (at least PKS_CONTROLLER_SIZE_MCU bytes, aligned to

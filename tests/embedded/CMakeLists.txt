@@ -45,8 +45,9 @@ target_compile_options(pks_qemu_icount PRIVATE ${PKS_WARNINGS})
 # Builds the firmware (build/embedded, the cross toolchain from tools/deps.sh embedded), checks
 # its symbols, runs it in qemu and compares with both twins; fails on any difference from the
 # scalar twin and on a missed memory, stack or fast-path goal (mcu profile, PrediKCS; the fast
-# path at most 10,000 instructions). About a minute, most of it compiling the library for the
-# target.
+# path at most 10,000 instructions with the long-horizon preset, 12,000 with the recommended
+# preset's executor on; stack at most 4 KiB). A few minutes, most of it compiling the library
+# for the target.
 add_test(NAME embedded_firmware
          COMMAND ${PKS_PYTHON} ${PKS_EMB}/run.py --build ${CMAKE_BINARY_DIR}/embedded
                  --host-bin ${CMAKE_BINARY_DIR}/bin --plugin $<TARGET_FILE:pks_qemu_icount>
