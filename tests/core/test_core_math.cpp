@@ -3,6 +3,7 @@
 // pseudoinverse and nullspace properties on random Jacobians.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "pks/kinematics.hpp"
@@ -158,6 +159,72 @@ static void test_singular_jacobian(void** state) {
   assert_true(P.solve(u).norm() <= u.norm() / (2.0 * 0.1) + 1e-12);
 }
 
+static bool same_bits(const double* a, const double* b, int n) {
+  return std::memcmp(a, b, sizeof(double) * static_cast<size_t>(n)) == 0;
+}
+
+// jacobian_times / jacobian_transpose_times give Eigen's own products' bits (the library's
+// builds are all EIGEN_DONT_VECTORIZE, as this test's), signed zeros and exact zeros included.
+template <int N>
+static void check_products_bits(std::mt19937_64* rng) {
+  std::normal_distribution<double> n01;
+  std::uniform_int_distribution<int> pick(0, 5);
+  auto draw = [&]() {
+    const int k = pick(*rng);
+    return k == 0 ? 0.0 : (k == 1 ? -0.0 : n01(*rng) * std::ldexp(1.0, pick(*rng) * 7 - 14));
+  };
+  for (int trial = 0; trial < 3000; ++trial) {
+    Jacobian<N> J;
+    VecN<N> x;
+    Vec6 y;
+    for (int i = 0; i < J.size(); ++i) J(i) = draw();
+    for (int i = 0; i < N; ++i) x(i) = draw();
+    for (int i = 0; i < 6; ++i) y(i) = draw();
+    const Vec6 a = jacobian_times<N>(J, x), ea = J * x;
+    const VecN<N> b = jacobian_transpose_times<N>(J, y), eb = J.transpose() * y;
+    assert_true(same_bits(a.data(), ea.data(), 6));
+    assert_true(same_bits(b.data(), eb.data(), N));
+  }
+}
+
+static void test_products_match_eigen_bits(void** state) {
+  (void)state;
+  std::mt19937_64 rng(777);
+  check_products_bits<6>(&rng);
+  check_products_bits<7>(&rng);
+  check_products_bits<8>(&rng);
+}
+
+// refactor(d2) after factor(J, e2) gives factor(J, d2)'s bits, also after a failed factor.
+static void test_refactor_bits(void** state) {
+  (void)state;
+  std::mt19937_64 rng(4242);
+  std::normal_distribution<double> n01;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Jacobian<7> J;
+    for (int i = 0; i < J.size(); ++i) J(i) = n01(rng);
+    if (trial % 4 == 0) J.row(trial % 6).setZero();  // singular: the undamped factor fails
+    const double d2 = trial % 3 == 0 ? 0.0 : 1e-3 * (1 + trial % 7);
+    PseudoInverse<7> A, B;
+    const bool ok_a = A.factor(J, d2);
+    B.factor(J, 0.0);
+    const bool ok_b = B.refactor(d2);
+    assert_true(ok_a == ok_b);
+    if (!ok_a) continue;
+    Vec6 u;
+    VecN<7> z;
+    for (int i = 0; i < 6; ++i) u(i) = n01(rng);
+    for (int i = 0; i < 7; ++i) z(i) = n01(rng);
+    const VecN<7> sa = A.solve(u), sb = B.solve(u);
+    const VecN<7> pa = A.project_nullspace(z), pb = B.project_nullspace(z);
+    const double ma = A.manipulability(), mb = B.manipulability();
+    assert_true(same_bits(sa.data(), sb.data(), 7));
+    assert_true(same_bits(pa.data(), pb.data(), 7));
+    assert_true(same_bits(&ma, &mb, 1));
+    assert_true(A.damping2() == B.damping2());
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_joint_difference_negative_unwrap),
@@ -166,6 +233,8 @@ int main(void) {
       cmocka_unit_test(test_exp_log_atan2),
       cmocka_unit_test(test_pinv_and_nullspace_random),
       cmocka_unit_test(test_singular_jacobian),
+      cmocka_unit_test(test_products_match_eigen_bits),
+      cmocka_unit_test(test_refactor_bits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -60,7 +60,7 @@ class Chain {
 
   // FK, J, and a factored right inverse with Nakamura-Hanafusa damping: lambda^2 =
   // damping_max^2 (1 - m/m0)^2 below the manipulability threshold m0, else 0.
-  // Cost: fk_jacobian + one or two 6x6 factorizations (the second only below m0).
+  // Cost: fk_jacobian + one 6x6 factorization, and below m0 one more LDL^T (refactor).
   void evaluate(const VecN<N>& q, double damping_max, double m0, ChainEval<N>* out) const {
     kinematics(q, &out->pose, &out->J);
     out->P.factor(out->J, 0.0);
@@ -69,7 +69,7 @@ class Chain {
     if (!(out->m >= m0) && damping_max > 0.0) {
       const double r = m0 > 0.0 ? 1.0 - out->m / m0 : 1.0;
       out->lambda2 = damping_max * damping_max * r * r;
-      out->P.factor(out->J, out->lambda2);
+      out->P.refactor(out->lambda2);  // J J^T kept from the undamped factor
     }
   }
 

@@ -281,7 +281,7 @@ class Controller {
         *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
         return;
       case Algorithm::kDamped:
-        ev.P.factor(ev.J, p_.damping * p_.damping);
+        ev.P.refactor(p_.damping * p_.damping);  // ev.J: J J^T kept by evaluate
         *task = ev.P.solve(in.twist);
         return;
       case Algorithm::kGradientProjection:
@@ -294,7 +294,8 @@ class Controller {
         return;
       case Algorithm::kPrediKCS: {
         // law_damping: damped least squares, as in the rollouts (PrediKCS::evaluate).
-        if (p_.law_damping > 0.0) ev.P.factor(ev.J, p_.law_damping * p_.law_damping);
+        // (ev.P holds ev.J: the refactor reuses evaluate's J J^T.)
+        if (p_.law_damping > 0.0) ev.P.refactor(p_.law_damping * p_.law_damping);
         *task = ev.P.solve(in.twist);
         Vec target;
         if (!kcs_.best(&target, nullptr)) {

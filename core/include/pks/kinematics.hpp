@@ -23,14 +23,66 @@ template <int N> using VecN = Eigen::Matrix<double, N, 1>;
 template <int N> using Jacobian = Eigen::Matrix<double, 6, N>;
 template <int N> using JacobianPinv = Eigen::Matrix<double, N, 6>;
 
+// J x and J^T y for a 6xN Jacobian, in the order of Eigen's own fixed-size products in this
+// library's builds (EIGEN_DONT_VECTORIZE everywhere: Eigen sums each coefficient's products by
+// halves, redux_novec_unroller), so the same bits as `J * x` and `J.transpose() * y`
+// (test_core_math checks it for N = 6, 7, 8). Written out so that the compiler inlines them
+// with the operand in registers: on a Cortex-M7 Eigen's J^T y called its coefficient out of
+// line, 7 calls a product. Cost 6 N multiplies and 6 (N - 1) adds each.
+namespace kin_detail {
+
+// a[Start] + ... + a[Start + Length - 1], by halves as Eigen's redux_novec_unroller.
+template <int Start, int Length>
+struct HalvesSum {
+  static inline double run(const double* a) {
+    return HalvesSum<Start, Length / 2>::run(a) +
+           HalvesSum<Start + Length / 2, Length - Length / 2>::run(a);
+  }
+};
+template <int Start>
+struct HalvesSum<Start, 1> {
+  static inline double run(const double* a) { return a[Start]; }
+};
+
+}  // namespace kin_detail
+
+template <int N>
+inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {
+  const double* j = J.data();
+  Vec6 r;
+#pragma GCC unroll 6
+  for (int row = 0; row < 6; ++row) {  // bound: 6 rows
+    double t[N];
+#pragma GCC unroll 16
+    for (int k = 0; k < N; ++k) t[k] = j[6 * k + row] * x(k);  // bound: N
+    r(row) = kin_detail::HalvesSum<0, N>::run(t);
+  }
+  return r;
+}
+
+template <int N>
+inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
+  const double* j = J.data();
+  VecN<N> r;
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {  // bound: N columns
+    double t[6];
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) t[k] = j[6 * i + k] * y(k);  // bound: 6
+    r(i) = kin_detail::HalvesSum<0, 6>::run(t);
+  }
+  return r;
+}
+
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
 // A = J J^T + lambda^2 I (as L D L^T, lower triangle only), without forming J^+ unless asked:
 //   solve(u)           = J^T A^-1 u                      (eq. 1, or damped least squares)
 //   project_nullspace  = z - J^T A^-1 J z                (the (I - J^+ J) z of eq. 2)
 //   manipulability     = sqrt(det(J J^T)) = sqrt(prod D) (Yoshikawa; the undamped A)
 // Cost: factor() 21*N (the lower triangle of J J^T) + 6^3/6 (LDL^T) multiply-adds and 6 divisions; solve() 6*N + 6^2;
-// project_nullspace() 2*6*N + 6^2, far cheaper than forming the NxN projector (N*N*6).
-// Lifetime: holds a copy of J; valid until the next factor().
+// project_nullspace() 2*6*N + 6^2, far cheaper than forming the NxN projector (N*N*6);
+// refactor() (the same J, another damping) the LDL^T alone.
+// Lifetime: holds a copy of J and J J^T; valid until the next factor().
 template <int N>
 class PseudoInverse {
  public:
@@ -44,46 +96,39 @@ class PseudoInverse {
     const double* j = J.data();
     double A[6][6];
     // Fixed trip counts, unrolled completely (g++ leaves the triangular loops rolled, which
-    // cost ~20% of factor() in loop control and address arithmetic).
+    // cost ~20% of factor() in loop control and address arithmetic; the inner sum rolled cost
+    // as much again on a Cortex-M7). Unrolling keeps each sum's order: the same bits.
 #pragma GCC unroll 6
     for (int r = 0; r < 6; ++r) {    // bound: 6 rows
 #pragma GCC unroll 6
       for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
         double acc = 0.0;
+#pragma GCC unroll 16
         for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
         A[r][c] = acc;
+        L_[c][r] = acc;  // J J^T kept in L_'s unused upper triangle, for refactor()
       }
       A[r][r] += damping2;
     }
-    // LDL^T (L unit lower triangular): one division per column and no square root on the
-    // critical path, which is the sequential part of a 6x6 factorization.
-    ok_ = false;
-#pragma GCC unroll 6
-    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      double d = A[c][c];
-#pragma GCC unroll 6
-      for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
-      if (!(d > 0.0)) {
-        // Leave no indeterminate value behind (the object may still be copied).
-        for (int r = 0; r < 6; ++r) {  // bound: 6 x 6
-          d_[r] = inv_d_[r] = 0.0;
-          for (int k = 0; k < 6; ++k) L_[r][k] = 0.0;
-        }
-        return false;
-      }
-      d_[c] = d;
-      inv_d_[c] = 1.0 / d;
-#pragma GCC unroll 6
-      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
-        double acc = A[r][c];
-#pragma GCC unroll 6
-        for (int k = 0; k < c; ++k) acc -= L_[r][k] * L_[c][k] * d_[k];  // bound: c
-        L_[r][c] = acc * inv_d_[c];
-      }
-    }
-    ok_ = true;
-    return true;
+    return ldl(A);
   }
+
+  // factor(jacobian(), damping2) from the J J^T the last factor() computed (kept, whether or
+  // not that factorization succeeded): the same bits, without the 21 N multiply-adds and the
+  // copy of J. For another damping of the same J (the law's, after the undamped evaluation).
+  // Must follow a factor(). Cost: the LDL^T alone, 6^3/6 multiply-adds and 6 divisions.
+  bool refactor(double damping2) {
+    damping2_ = damping2;
+    double A[6][6];
+#pragma GCC unroll 6
+    for (int r = 0; r < 6; ++r) {    // bound: 6 rows
+#pragma GCC unroll 6
+      for (int c = 0; c <= r; ++c) A[r][c] = L_[c][r];  // bound: r + 1 columns
+      A[r][r] += damping2;
+    }
+    return ldl(A);
+  }
+
   bool ok() const { return ok_; }
   double damping2() const { return damping2_; }
   // Smallest over largest pivot of the LDL^T (0 when not factored): a cheap rank test, the
@@ -121,7 +166,7 @@ class PseudoInverse {
   }
 
   // J^T (J J^T + lambda^2 I)^-1 u.
-  VecN<N> solve(const Vec6& u) const { return J_.transpose() * solve6(u); }
+  VecN<N> solve(const Vec6& u) const { return jacobian_transpose_times<N>(J_, solve6(u)); }
 
   // solve(u) with one step of iterative refinement, x + solve(u - J x): the normal equations
   // square J's condition number, and one step gives back the digits lost (J x = u to ~1e-15
@@ -130,14 +175,14 @@ class PseudoInverse {
   // Cost 2 (6*N + 6^2) + 6*N.
   VecN<N> solve_refined(const Vec6& u) const {
     const VecN<N> x = solve(u);
-    return x + solve(u - J_ * x);
+    return x + solve(u - jacobian_times<N>(J_, x));
   }
 
   // z - J^T (J J^T + lambda^2 I)^-1 J z. With damping2 = 0 this is the exact projection onto the
   // nullspace of J: J * result == 0 up to rounding.
   VecN<N> project_nullspace(const VecN<N>& z) const {
-    const Vec6 Jz = J_ * z;
-    return z - J_.transpose() * solve6(Jz);
+    const Vec6 Jz = jacobian_times<N>(J_, z);
+    return z - jacobian_transpose_times<N>(J_, solve6(Jz));
   }
 
   // project_nullspace applied `passes` times. Damped, one pass leaves J result =
@@ -154,8 +199,8 @@ class PseudoInverse {
   // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
   // same algebra, damped or not). Cost 2*6*N + 6^2.
   VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {
-    const Vec6 r = u - J_ * z;
-    return z + J_.transpose() * solve6(r);
+    const Vec6 r = u - jacobian_times<N>(J_, z);
+    return z + jacobian_transpose_times<N>(J_, solve6(r));
   }
 
   // The explicit N x 6 right inverse, one column per unit right-hand side. Cost 6 * (6^2 + 6*N).
@@ -176,10 +221,42 @@ class PseudoInverse {
   }
 
  private:
+  // LDL^T of A's lower triangle into L_'s strictly lower part, d_ and inv_d_ (L_'s upper
+  // triangle, J J^T, untouched). L unit lower triangular: one division per column and no
+  // square root on the critical path, which is the sequential part of a 6x6 factorization.
+  bool ldl(const double (&A)[6][6]) {
+    ok_ = false;
+#pragma GCC unroll 6
+    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
+      double d = A[c][c];
+#pragma GCC unroll 6
+      for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
+      if (!(d > 0.0)) {
+        // Leave no indeterminate value behind (the object may still be copied).
+        for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+          d_[r] = inv_d_[r] = 0.0;
+          for (int k = 0; k < r; ++k) L_[r][k] = 0.0;  // bound: r (the strictly lower part)
+        }
+        return false;
+      }
+      d_[c] = d;
+      inv_d_[c] = 1.0 / d;
+#pragma GCC unroll 6
+      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
+        double acc = A[r][c];
+#pragma GCC unroll 6
+        for (int k = 0; k < c; ++k) acc -= L_[r][k] * L_[c][k] * d_[k];  // bound: c
+        L_[r][c] = acc * inv_d_[c];
+      }
+    }
+    ok_ = true;
+    return true;
+  }
+
   // Left uninitialised until factor(): a PseudoInverse is a per-cycle temporary, and zeroing
   // ~130 doubles each time it is made showed up as a memset in the fast path's profile.
   Jacobian<N> J_;
-  double L_[6][6];  // strictly lower part used; unit diagonal implied
+  double L_[6][6];  // strictly lower part: L (unit diagonal implied); upper part: J J^T
   double d_[6];
   double inv_d_[6];
   double damping2_ = 0.0;

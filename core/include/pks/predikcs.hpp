@@ -744,7 +744,7 @@ class PrediKCS {
 
   // FK, J and the law's factorization at q: the manipulability rule's damping, or with
   // law_damping the constant lambda of the fast path (Controller::fast_path). Cost: one
-  // fk_jacobian and one or two 6x6 factorizations.
+  // fk_jacobian, one 6x6 factorization and at most one more LDL^T (PseudoInverse::refactor).
   void evaluate(const Vec& q, ChainEval<N>* ev) const {
     if (!(p_.law_damping > 0.0)) {
       chain_->evaluate(q, p_.damping_max, p_.damping_manip_threshold, ev);
@@ -752,7 +752,7 @@ class PrediKCS {
     }
     chain_->evaluate(q, 0.0, p_.damping_manip_threshold, ev);  // m from the undamped factor
     ev->lambda2 = p_.law_damping * p_.law_damping;
-    ev->P.factor(ev->J, ev->lambda2);
+    ev->P.refactor(ev->lambda2);  // J J^T from the undamped factor
   }
 
   // The law's joint velocity for one rollout step of dt from (q, v): eq. 10, or with
