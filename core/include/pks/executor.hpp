@@ -189,27 +189,35 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
   const bool has_null = !z.isZero(0.0);
 
   bool free_[N];
-  VecN<N> qN = VecN<N>::Zero();
-  VecN<N> Wz = z;
+  VecN<N> qN, Wz;  // qdot_N and W z: set when the first joint saturates
   for (int j = 0; j < N; ++j) free_[j] = true;  // bound: N joints
   int nfree = N;
+  VecN<N> zero;  // b0 of the first iteration (W = I, qdot_N = 0)
+  zero.setZero();
 
-  // The best task-only solution found: b0 + s a, with its nullspace term pz.
+  // The iterations' a, b0 and pz: the first one's are the law's own (task, zero, z), read in
+  // place; each later one writes the set of these two that does not hold the best (no copies:
+  // on the target each vector copy or zeroing was an out-of-line call).
+  VecN<N> set_a[2], set_b[2], set_pz[2];
+  // The best task-only solution found: b0 + s a, with its nullspace term pz (set with best_s;
+  // not read while best_s < 0).
   double best_s = -1.0;
   int best_sat = 0;
-  VecN<N> best_a = VecN<N>::Zero(), best_b = best_a, best_pz = best_a;
-  VecN<N> n0 = best_a;  // a nullspace vector of J (W = I)
+  const VecN<N>* best_a = &zero;
+  const VecN<N>* best_b = &zero;
+  const VecN<N>* best_pz = &zero;
+  int best_set = -1;  // which of set_a/b/pz holds the best (-1: none)
+  VecN<N> n0;         // a nullspace vector of J (W = I), when have_n0
   bool have_n0 = false;
   const bool exact = damping2 == 0.0;
 
   const int iters = max_iterations < N - 5 ? max_iterations : N - 5;
-  VecN<N> a, b0, pz;
   for (int it = 0; it < iters; ++it) {  // bound: min(max_iterations, N - 5), 2 for N = 7
-    if (it == 0) {
-      a = task;  // W = I: the law's own parts
-      b0.setZero();
-      pz = z;
-    } else {
+    const VecN<N>* pa = &task;  // W = I: the law's own parts
+    const VecN<N>* pb = &zero;
+    const VecN<N>* ppz = &z;
+    int set = -1;
+    if (it > 0) {
       // J W lost rank (or nearly: the solves would lose the digits J qdot = s u needs): keep
       // the best found, as T-RO Algorithm 1 does at rank(J W) < m.
       if (!P.factor(JW, damping2) || P.pivot_ratio() < kRankPivotRatio) break;
@@ -219,15 +227,26 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
       // only the output would not do: the joint that limits s sits at its bound, and the
       // output's correction would be clamped away there.
       const bool fine = exact && P.pivot_ratio() < kRefinePivotRatio;
-      a = fine ? P.solve_refined(u) : P.solve(u);
-      const Vec6 JqN = J * qN;
-      b0 = qN - (fine ? P.solve_refined(JqN) : P.solve(JqN));
-      pz.setZero();
+      set = best_set == 0 ? 1 : 0;
+      VecN<N>& sa = set_a[set];
+      VecN<N>& sb = set_b[set];
+      VecN<N>& spz = set_pz[set];
+      sa = fine ? P.solve_refined(u) : P.solve(u);
+      const Vec6 JqN = jacobian_times<N>(J, qN);
+      sb = qN - (fine ? P.solve_refined(JqN) : P.solve(JqN));
       if (has_null) {
-        pz = P.project_nullspace(Wz);
-        if (fine) pz -= P.solve(JW * pz);
+        spz = P.project_nullspace(Wz);
+        if (fine) spz -= P.solve(jacobian_times<N>(JW, spz));
+      } else {
+        spz.setZero();
       }
+      pa = &sa;
+      pb = &sb;
+      ppz = &spz;
     }
+    const VecN<N>& a = *pa;
+    const VecN<N>& b0 = *pb;
+    const VecN<N>& pz = *ppz;
     // The full law at s = 1, c = 1, and the task alone at its largest scale.
     int worst = -1;
     double worst_key = 2.0;
@@ -261,9 +280,10 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     task_ok = task_ok && smin_task <= s_task;
     if (task_ok && s_task > best_s) {
       best_s = s_task;
-      best_a = a;
-      best_b = b0;
-      best_pz = pz;
+      best_a = pa;
+      best_b = pb;
+      best_pz = ppz;
+      best_set = set;
       best_sat = N - nfree;
     }
     if (worst < 0) {  // the full law fits: s = 1, c = 1
@@ -290,32 +310,38 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
       if (have_n0) n0 = P0.project_nullspace(n0);
     }
     const double v = b0(worst) + a(worst) + pz(worst);
+    if (it == 0) {
+      qN.setZero();
+      Wz = z;
+      JW = J;
+    }
     qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];
     free_[worst] = false;
     Wz(worst) = 0.0;
-    if (it == 0) JW = J;
     JW.col(worst).setZero();
     if (--nfree < 6) break;  // J W has rank < 6 from here: scale the task instead
   }
 
-  VecN<N> out = VecN<N>::Zero();
+  VecN<N> out;
   double s = best_s;
   double c = 0.0;
   if (best_s >= 0.0) {
-    out = best_b + best_s * best_a;
+    out = *best_b + best_s * *best_a;
     res.saturated = best_sat;
+  } else {
+    out.setZero();
   }
   // One degree of redundancy, undamped: the exact maximal scale (Algorithm 1's greedy choice
   // can miss it). Only used when it is strictly better.
   if (refine && best_s < 1.0 && have_n0 && !has_null) {
     VecN<N> q_ref;
     // a0 = J^+ u: the law's task part, refined once (as the saturated sets' solves are).
-    const VecN<N> a0 = task + P0.solve(u - J * task);
+    const VecN<N> a0 = task + P0.solve(u - jacobian_times<N>(J, task));
     const double s_ref = refine_one_redundancy<N>(a0, n0, lo, hi, &q_ref);
     if (s_ref > best_s + 1e-12) {
       s = s_ref;
       out = q_ref;
-      best_pz.setZero();
+      best_pz = &zero;
       int sat = 0;
       for (int j = 0; j < N; ++j)  // bound: N joints
         if (out(j) >= hi_box[j] || out(j) <= lo_box[j]) ++sat;
@@ -330,8 +356,8 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     return res;
   }
   if (has_null) {
-    c = executor_detail::largest_share<N>(out, best_pz, lo, hi);
-    out += c * best_pz;
+    c = executor_detail::largest_share<N>(out, *best_pz, lo, hi);
+    out += c * *best_pz;
   }
   for (int j = 0; j < N; ++j)  // bound: N joints (tolerance and rounding only)
     out(j) = out(j) > hi_box[j] ? hi_box[j] : (out(j) < lo_box[j] ? lo_box[j] : out(j));
