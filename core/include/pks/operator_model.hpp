@@ -87,8 +87,14 @@ class OperatorModel {
     for (int i = 0; i < n_goals_; ++i) {  // bound: MaxGoals
       // R_H = dist(s, phi) - dist(T(s, u, dt), phi)  (section 4.2.1); the gamepad model's phi is
       // the goal's waypoint as seen from s (the pre-pose until s is on the approach).
-      const Pose w = gamepad ? gamepad_waypoint(ee, i) : goals_[i];
-      r[i] = pose_sq_distance(ee, w) - pose_sq_distance(after, w);
+      // (The goal itself by reference: no copy of a pose unless it is the pre-pose.)
+      const Pose& g = goals_[i];
+      if (!gamepad || gamepad_aims_at_goal(ee, g)) {
+        r[i] = pose_sq_distance(ee, g) - pose_sq_distance(after, g);
+      } else {
+        const Pose w = gamepad_prepose(g);
+        r[i] = pose_sq_distance(ee, w) - pose_sq_distance(after, w);
+      }
       rmax = r[i] > rmax ? r[i] : rmax;
     }
     double z = 0.0;
@@ -142,14 +148,21 @@ class OperatorModel {
   // the goal's orientation. approach_m = 0: always the goal. Cost: ~20 flops.
   Pose gamepad_waypoint(const Pose& ee, int i) const {
     const Pose& g = goals_[i];
-    if (!(approach_m_ > 0.0)) return g;
+    return gamepad_aims_at_goal(ee, g) ? g : gamepad_prepose(g);
+  }
+  // gamepad_waypoint's two cases: true when the waypoint is the goal g itself (no approach, or
+  // `ee` inside the cone); else the pre-pose.
+  bool gamepad_aims_at_goal(const Pose& ee, const Pose& g) const {
+    if (!(approach_m_ > 0.0)) return true;
     const Vec3 a = g.R.col(0);
     const Vec3 d = ee.p - g.p;
     const double back = -d.dot(a);                   // metres behind the goal along a
     const double off = (d + back * a).norm();        // metres off the approach axis
-    if (back > 0.0 && off <= kApproachConeTan * back) return g;
+    return back > 0.0 && off <= kApproachConeTan * back;
+  }
+  Pose gamepad_prepose(const Pose& g) const {
     Pose w = g;
-    w.p -= approach_m_ * a;
+    w.p -= approach_m_ * g.R.col(0);
     return w;
   }
 
