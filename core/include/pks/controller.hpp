@@ -275,14 +275,16 @@ class Controller {
   // algorithms without one): two solves with the cycle's factorization.
   void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
                  Vec* null) {
-    null->setZero();
+    // (null set in each case rather than zeroed first: on the target a zeroing is a memset call.)
     switch (p_.algorithm) {
       case Algorithm::kMinNorm:
         *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
+        null->setZero();
         return;
       case Algorithm::kDamped:
         ev.P.refactor(p_.damping * p_.damping);  // ev.J: J J^T kept by evaluate
         *task = ev.P.solve(in.twist);
+        null->setZero();
         return;
       case Algorithm::kGradientProjection:
         *task = ev.P.solve(in.twist);  // eq. 2
@@ -300,6 +302,7 @@ class Controller {
         Vec target;
         if (!kcs_.best(&target, nullptr)) {
           out->flags |= kFlagNoTarget;
+          null->setZero();
           return;
         }
         out->target = target;
@@ -309,6 +312,7 @@ class Controller {
       }
     }
     task->setZero();
+    null->setZero();
   }
 
   // The safety boxes of one cycle (see safety_box).

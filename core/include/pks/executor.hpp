@@ -73,7 +73,7 @@ struct ExecutorResult {
 template <int N>
 struct ExecutorScratch {
   PseudoInverse<N> P;  // factored on J W
-  Jacobian<N> JW;
+  Jacobian<N> JW;      // the servo rules' Jacobian one step ahead (Controller::servo_scale)
   // execute_in_boxes's second attempt (in the state, not on the stack: docs/embedded.md).
   double shifted_lo[N], shifted_hi[N];
   VecN<N> alt;
@@ -184,8 +184,7 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     lo[j] = lo_box[j] - kBoxTolerance;
     hi[j] = hi_box[j] + kBoxTolerance;
   }
-  PseudoInverse<N>& P = scratch->P;
-  Jacobian<N>& JW = scratch->JW;
+  PseudoInverse<N>& P = scratch->P;  // factored on J W (P.jacobian() is J W)
   const bool has_null = !z.isZero(0.0);
 
   bool free_[N];
@@ -220,7 +219,7 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     if (it > 0) {
       // J W lost rank (or nearly: the solves would lose the digits J qdot = s u needs): keep
       // the best found, as T-RO Algorithm 1 does at rank(J W) < m.
-      if (!P.factor(JW, damping2) || P.pivot_ratio() < kRankPivotRatio) break;
+      if (!P.factor_columns(J, free_, damping2) || P.pivot_ratio() < kRankPivotRatio) break;
       ++res.factorizations;
       // Undamped and ill-conditioned (pivots below kRefinePivotRatio of the largest), each
       // solve is refined once: J qdot = s u to ~1e-15 relative, not cond(J W)^2 eps. Refining
@@ -236,7 +235,7 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
       sb = qN - (fine ? P.solve_refined(JqN) : P.solve(JqN));
       if (has_null) {
         spz = P.project_nullspace(Wz);
-        if (fine) spz -= P.solve(jacobian_times<N>(JW, spz));
+        if (fine) spz -= P.solve(jacobian_times<N>(P.jacobian(), spz));
       } else {
         spz.setZero();
       }
@@ -313,12 +312,10 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     if (it == 0) {
       qN.setZero();
       Wz = z;
-      JW = J;
     }
     qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];
-    free_[worst] = false;
+    free_[worst] = false;  // J W: J with the saturated joints' columns zeroed
     Wz(worst) = 0.0;
-    JW.col(worst).setZero();
     if (--nfree < 6) break;  // J W has rank < 6 from here: scale the task instead
   }
 

@@ -92,25 +92,16 @@ class PseudoInverse {
   // solves then must not be used.
   bool factor(const Jacobian<N>& J, double damping2 = 0.0) {
     J_ = J;
-    damping2_ = damping2;
-    const double* j = J.data();
-    double A[6][6];
-    // Fixed trip counts, unrolled completely (g++ leaves the triangular loops rolled, which
-    // cost ~20% of factor() in loop control and address arithmetic; the inner sum rolled cost
-    // as much again on a Cortex-M7). Unrolling keeps each sum's order: the same bits.
-#pragma GCC unroll 6
-    for (int r = 0; r < 6; ++r) {    // bound: 6 rows
-#pragma GCC unroll 6
-      for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
-        double acc = 0.0;
-#pragma GCC unroll 16
-        for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
-        A[r][c] = acc;
-        L_[c][r] = acc;  // J J^T kept in L_'s unused upper triangle, for refactor()
-      }
-      A[r][r] += damping2;
-    }
-    return ldl(A);
+    return factor_own(damping2);
+  }
+
+  // factor() of J with the columns k where keep[k] is false zeroed (the executor's J W): the
+  // same bits, without a copy of J W beside the one kept here.
+  bool factor_columns(const Jacobian<N>& J, const bool* keep, double damping2) {
+    J_ = J;
+    for (int k = 0; k < N; ++k)  // bound: N columns
+      if (!keep[k]) J_.col(k).setZero();
+    return factor_own(damping2);
   }
 
   // factor(jacobian(), damping2) from the J J^T the last factor() computed (kept, whether or
@@ -221,6 +212,29 @@ class PseudoInverse {
   }
 
  private:
+  // factor() of the J_ held.
+  bool factor_own(double damping2) {
+    damping2_ = damping2;
+    const double* j = J_.data();
+    double A[6][6];
+    // Fixed trip counts, unrolled completely (g++ leaves the triangular loops rolled, which
+    // cost ~20% of factor() in loop control and address arithmetic; the inner sum rolled cost
+    // as much again on a Cortex-M7). Unrolling keeps each sum's order: the same bits.
+#pragma GCC unroll 6
+    for (int r = 0; r < 6; ++r) {    // bound: 6 rows
+#pragma GCC unroll 6
+      for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
+        double acc = 0.0;
+#pragma GCC unroll 16
+        for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
+        A[r][c] = acc;
+        L_[c][r] = acc;  // J J^T kept in L_'s unused upper triangle, for refactor()
+      }
+      A[r][r] += damping2;
+    }
+    return ldl(A);
+  }
+
   // LDL^T of A's lower triangle into L_'s strictly lower part, d_ and inv_d_ (L_'s upper
   // triangle, J J^T, untouched). L unit lower triangular: one division per column and no
   // square root on the critical path, which is the sequential part of a 6x6 factorization.
