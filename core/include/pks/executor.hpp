@@ -310,7 +310,7 @@ ExecutorResult sns_execute(const PseudoInverse<N>& P0, const Vec6& u, const VecN
     }
     const double v = b0(worst) + a(worst) + pz(worst);
     if (it == 0) {
-      qN.setZero();
+      qN = zero;  // (a copy: cheaper than a second zeroing on the target)
       Wz = z;
     }
     qN(worst) = v > hi[worst] ? hi[worst] : lo[worst];

@@ -87,13 +87,13 @@ class OperatorModel {
     for (int i = 0; i < n_goals_; ++i) {  // bound: MaxGoals
       // R_H = dist(s, phi) - dist(T(s, u, dt), phi)  (section 4.2.1); the gamepad model's phi is
       // the goal's waypoint as seen from s (the pre-pose until s is on the approach).
-      // (The goal itself by reference: no copy of a pose unless it is the pre-pose.)
+      // (The goal read in place, and of a pre-pose only its position made: no pose copied.)
       const Pose& g = goals_[i];
       if (!gamepad || gamepad_aims_at_goal(ee, g)) {
         r[i] = pose_sq_distance(ee, g) - pose_sq_distance(after, g);
       } else {
-        const Pose w = gamepad_prepose(g);
-        r[i] = pose_sq_distance(ee, w) - pose_sq_distance(after, w);
+        const Vec3 w_p = gamepad_prepose_position(g);
+        r[i] = pose_sq_distance(ee, w_p, g.R) - pose_sq_distance(after, w_p, g.R);
       }
       rmax = r[i] > rmax ? r[i] : rmax;
     }
@@ -162,9 +162,11 @@ class OperatorModel {
   }
   Pose gamepad_prepose(const Pose& g) const {
     Pose w = g;
-    w.p -= approach_m_ * g.R.col(0);
+    w.p = gamepad_prepose_position(g);
     return w;
   }
+  // The pre-pose's position (its orientation is the goal's).
+  Vec3 gamepad_prepose_position(const Pose& g) const { return g.p - approach_m_ * g.R.col(0); }
 
   // The gamepad model's mode at `ee` toward waypoint `w`: each mode's time to go is its error
   // over its speed; the operator keeps the mode of its last command until the other's time to go

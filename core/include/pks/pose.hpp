@@ -75,10 +75,11 @@ inline Pose apply_twist(const Pose& from, const Vec6& u, double dt) {
 
 // The distance of eq. 14 and of the goal model (eq. 18): |dp|^2 + theta^2, the squared form the
 // authors' code uses in both places.
-inline double pose_sq_distance(const Pose& a, const Pose& b) {
-  const double th = rotation_angle(a.R, b.R);
-  return (a.p - b.p).squaredNorm() + th * th;
+inline double pose_sq_distance(const Pose& a, const Vec3& b_p, const Mat3& b_R) {
+  const double th = rotation_angle(a.R, b_R);
+  return (a.p - b_p).squaredNorm() + th * th;
 }
+inline double pose_sq_distance(const Pose& a, const Pose& b) { return pose_sq_distance(a, b.p, b.R); }
 
 // Eq. 22, for the study's metrics: 2.67 * metres + radians.
 inline double pose_distance(const Pose& a, const Pose& b) {
