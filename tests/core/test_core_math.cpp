@@ -187,12 +187,28 @@ static void check_products_bits(std::mt19937_64* rng) {
   }
 }
 
+static void check_mat3_bits(std::mt19937_64* rng) {
+  std::normal_distribution<double> n01;
+  std::uniform_int_distribution<int> pick(0, 5);
+  for (int trial = 0; trial < 3000; ++trial) {
+    Mat3 A, B;
+    for (int i = 0; i < 9; ++i) {
+      const int k = pick(*rng);
+      A(i) = k == 0 ? 0.0 : (k == 1 ? -0.0 : n01(*rng));
+      B(i) = k == 2 ? -0.0 : n01(*rng) * std::ldexp(1.0, pick(*rng) * 5 - 12);
+    }
+    const Mat3 C = mat3_times(A, B), E = A * B;
+    assert_true(same_bits(C.data(), E.data(), 9));
+  }
+}
+
 static void test_products_match_eigen_bits(void** state) {
   (void)state;
   std::mt19937_64 rng(777);
   check_products_bits<6>(&rng);
   check_products_bits<7>(&rng);
   check_products_bits<8>(&rng);
+  check_mat3_bits(&rng);
 }
 
 // refactor(d2) after factor(J, e2) gives factor(J, d2)'s bits, also after a failed factor.

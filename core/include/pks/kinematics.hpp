@@ -23,7 +23,7 @@ template <int N> using VecN = Eigen::Matrix<double, N, 1>;
 template <int N> using Jacobian = Eigen::Matrix<double, 6, N>;
 template <int N> using JacobianPinv = Eigen::Matrix<double, N, 6>;
 
-// J x and J^T y for a 6xN Jacobian, in the order of Eigen's own fixed-size products in this
+// J x and J^T y for a 6xN Jacobian (and the 3x3 product), in the order of Eigen's own fixed-size products in this
 // library's builds (EIGEN_DONT_VECTORIZE everywhere: Eigen sums each coefficient's products by
 // halves, redux_novec_unroller), so the same bits as `J * x` and `J.transpose() * y`
 // (test_core_math checks it for N = 6, 7, 8). Written out so that the compiler inlines them
@@ -45,6 +45,21 @@ struct HalvesSum<Start, 1> {
 };
 
 }  // namespace kin_detail
+
+// A B for 3x3 matrices, Eigen's bits as above (`A * B`); Eigen evaluated an assigned 3x3
+// product coefficient by coefficient out of line on the target. Cost 27 multiplies, 18 adds.
+inline Mat3 mat3_times(const Mat3& A, const Mat3& B) {
+  Mat3 C;
+#pragma GCC unroll 3
+  for (int c = 0; c < 3; ++c) {  // bound: 3 columns
+#pragma GCC unroll 3
+    for (int r = 0; r < 3; ++r) {  // bound: 3 rows
+      const double t[3] = {A(r, 0) * B(0, c), A(r, 1) * B(1, c), A(r, 2) * B(2, c)};
+      C(r, c) = kin_detail::HalvesSum<0, 3>::run(t);
+    }
+  }
+  return C;
+}
 
 template <int N>
 inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {

@@ -32,7 +32,8 @@ inline Mat3 rotation_exp(const Vec3& w) {
     a = sn / th;
     b = (1.0 - cs) / th2;
   }
-  return Mat3::Identity() + a * K + b * (K * K);
+  const Mat3 K2 = mat3_times(K, K);  // K * K (Eigen's bits)
+  return Mat3::Identity() + a * K + b * K2;
 }
 
 // Rotation vector of R (the inverse of rotation_exp), angle in [0, pi]. Accurate near 0 and
@@ -69,7 +70,7 @@ inline double rotation_angle(const Mat3& A, const Mat3& B) {
 inline Pose apply_twist(const Pose& from, const Vec6& u, double dt) {
   Pose out;
   out.p = from.p + dt * u.template head<3>();
-  out.R = rotation_exp(dt * u.template tail<3>()) * from.R;
+  out.R = mat3_times(rotation_exp(dt * u.template tail<3>()), from.R);  // (Eigen's bits)
   return out;
 }
 
