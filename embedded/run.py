@@ -659,6 +659,21 @@ def main():
     print("embedded: PASS")
 
 
+def command_line(args):
+    """This run's command, its paths relative to the repository root when inside it."""
+    def rel(p):
+        r = os.path.relpath(os.path.abspath(p), ROOT)
+        return p if r.startswith("..") else r
+    out = ["/usr/bin/python3", "embedded/run.py"]
+    flags = iter(sys.argv[1:])
+    for a in flags:
+        if a in ("--build", "--host-bin", "--plugin", "--report"):
+            out += [a, rel(next(flags, ""))]
+        else:
+            out.append(a)
+    return " ".join(out)
+
+
 def write_report(args, target, elf, M):
     gcc = subprocess.run([tool("arm-none-eabi-gcc"), "--version"], capture_output=True,
                          text=True).stdout.splitlines()[0]
@@ -682,6 +697,10 @@ def write_report(args, target, elf, M):
     w("`embedded/` (a separate CMake project, toolchain `cmake/arm-none-eabi.cmake`), the scenario")
     w("`embedded/scenario/`; the host twins and the CTest test `embedded_firmware` are in")
     w("`tests/embedded/`.")
+    w("")
+    w("These figures come from `make embedded`'s command (paths from the repository root):")
+    w("")
+    w("    " + command_line(args))
     w("")
     w("## Goals")
     w("")

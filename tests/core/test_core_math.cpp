@@ -199,6 +199,11 @@ static void check_mat3_bits(std::mt19937_64* rng) {
     }
     const Mat3 C = mat3_times(A, B), E = A * B;
     assert_true(same_bits(C.data(), E.data(), 9));
+    // rotation_exp's b * (K * K), which Eigen evaluates as (b K) K.
+    const double b = n01(*rng);
+    const Mat3 bA = b * A;
+    const Mat3 F = mat3_times(bA, A), G = b * (A * A);
+    assert_true(same_bits(F.data(), G.data(), 9));
   }
 }
 

@@ -32,8 +32,11 @@ inline Mat3 rotation_exp(const Vec3& w) {
     a = sn / th;
     b = (1.0 - cs) / th2;
   }
-  const Mat3 K2 = mat3_times(K, K);  // K * K (Eigen's bits)
-  return Mat3::Identity() + a * K + b * K2;
+  // b * (K * K) as Eigen evaluates it, (b K) K (ProductEvaluators.h rewrites "scalar * (A * B)"
+  // so): the same bits, the product written out.
+  const Mat3 bK = b * K;
+  const Mat3 bK2 = mat3_times(bK, K);
+  return Mat3::Identity() + a * K + bK2;
 }
 
 // Rotation vector of R (the inverse of rotation_exp), angle in [0, pi]. Accurate near 0 and
