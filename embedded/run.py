@@ -636,7 +636,8 @@ def main():
     M.checks.append(("stack, deepest public call (mcu, recommended preset, SNS on)", M.stack_sns,
                      GOALS["stack"], "bytes"))
     if M.ic:
-        M.checks.append(("fast path, worst call", max(M.ic["per"][FAST]), GOALS["fast"], "instructions"))
+        M.checks.append(("fast path (long-horizon preset, SNS off), worst call",
+                         max(M.ic["per"][FAST]), GOALS["fast"], "instructions"))
         M.checks.append(("fast path with SNS on (recommended preset), worst call",
                          max(M.ic["per"][FAST_SNS]), GOALS["fast_sns"], "instructions"))
     for name, v, goal, unit in M.checks:
@@ -651,7 +652,7 @@ def main():
         limits = {"RAM of the mcu controller (PrediKCS)": GOALS["ram"], "library flash": GOALS["flash"],
                   "stack, deepest public call (mcu, PrediKCS)": GOALS["stack"],
                   "stack, deepest public call (mcu, recommended preset, SNS on)": GOALS["stack"],
-                  "fast path, worst call": args.max_fast_insns,
+                  "fast path (long-horizon preset, SNS off), worst call": args.max_fast_insns,
                   "fast path with SNS on (recommended preset), worst call": args.max_fast_sns_insns}
         missed = [(n, v, limits[n]) for n, v, _, _ in M.checks if n in limits and v > limits[n]]
         if missed:
@@ -698,7 +699,8 @@ def write_report(args, target, elf, M):
     w("`embedded/scenario/`; the host twins and the CTest test `embedded_firmware` are in")
     w("`tests/embedded/`.")
     w("")
-    w("These figures come from `make embedded`'s command (paths from the repository root):")
+    w("These figures come from the command `make embedded` runs once the host tree is built")
+    w("(paths from the repository root):")
     w("")
     w("    " + command_line(args))
     w("")
