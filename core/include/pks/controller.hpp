@@ -265,7 +265,7 @@ class Controller {
   // (set_nullspace_target) z is the pull toward it, for every algorithm.
   void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
                  Vec* null) {
-    null->setZero();
+    // (null set in each case rather than zeroed first: on the target a zeroing is a memset call.)
     if (has_imposed_) {
       task_part(in, ev, task);
       out->target = imposed_;
@@ -276,10 +276,12 @@ class Controller {
     switch (p_.algorithm) {
       case Algorithm::kMinNorm:
         *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
+        null->setZero();
         return;
       case Algorithm::kDamped:
-        ev.P.factor(ev.J, p_.damping * p_.damping);
+        ev.P.refactor(p_.damping * p_.damping);  // ev.J: J J^T kept by evaluate
         *task = ev.P.solve(in.twist);
+        null->setZero();
         return;
       case Algorithm::kGradientProjection:
         *task = ev.P.solve(in.twist);  // eq. 2
@@ -291,11 +293,13 @@ class Controller {
         return;
       case Algorithm::kPrediKCS: {
         // law_damping: damped least squares, as in the rollouts (PrediKCS::evaluate).
-        if (p_.law_damping > 0.0) ev.P.factor(ev.J, p_.law_damping * p_.law_damping);
+        // (ev.P holds ev.J: the refactor reuses evaluate's J J^T.)
+        if (p_.law_damping > 0.0) ev.P.refactor(p_.law_damping * p_.law_damping);
         *task = ev.P.solve(in.twist);
         Vec target;
         if (!kcs_.best(&target, nullptr)) {
           out->flags |= kFlagNoTarget;
+          null->setZero();
           return;
         }
         out->target = target;
@@ -305,15 +309,17 @@ class Controller {
       }
     }
     task->setZero();
+    null->setZero();
   }
 
   // The task part J^+ u of the algorithm's law alone (an imposed target's fast path): the
   // factorization and damping its own fast path uses (PrediKCT's and gradient projection's
   // are the cycle's). Cost: at most one factorization and one solve.
   void task_part(const StepInput<N>& in, ChainEval<N>& ev, Vec* task) const {
-    if (p_.algorithm == Algorithm::kDamped) ev.P.factor(ev.J, p_.damping * p_.damping);
+    // (ev.P holds ev.J: the refactor reuses evaluate's J J^T, as fast_path's cases do.)
+    if (p_.algorithm == Algorithm::kDamped) ev.P.refactor(p_.damping * p_.damping);
     if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0)
-      ev.P.factor(ev.J, p_.law_damping * p_.law_damping);
+      ev.P.refactor(p_.law_damping * p_.law_damping);
     *task = ev.P.solve(in.twist);
   }
 

@@ -32,7 +32,11 @@ inline Mat3 rotation_exp(const Vec3& w) {
     a = sn / th;
     b = (1.0 - cs) / th2;
   }
-  return Mat3::Identity() + a * K + b * (K * K);
+  // b * (K * K) as Eigen evaluates it, (b K) K (ProductEvaluators.h rewrites "scalar * (A * B)"
+  // so): the same bits, the product written out.
+  const Mat3 bK = b * K;
+  const Mat3 bK2 = mat3_times(bK, K);
+  return Mat3::Identity() + a * K + bK2;
 }
 
 // Rotation vector of R (the inverse of rotation_exp), angle in [0, pi]. Accurate near 0 and
@@ -69,16 +73,17 @@ inline double rotation_angle(const Mat3& A, const Mat3& B) {
 inline Pose apply_twist(const Pose& from, const Vec6& u, double dt) {
   Pose out;
   out.p = from.p + dt * u.template head<3>();
-  out.R = rotation_exp(dt * u.template tail<3>()) * from.R;
+  out.R = mat3_times(rotation_exp(dt * u.template tail<3>()), from.R);  // (Eigen's bits)
   return out;
 }
 
 // The distance of eq. 14 and of the goal model (eq. 18): |dp|^2 + theta^2, the squared form the
 // authors' code uses in both places.
-inline double pose_sq_distance(const Pose& a, const Pose& b) {
-  const double th = rotation_angle(a.R, b.R);
-  return (a.p - b.p).squaredNorm() + th * th;
+inline double pose_sq_distance(const Pose& a, const Vec3& b_p, const Mat3& b_R) {
+  const double th = rotation_angle(a.R, b_R);
+  return (a.p - b_p).squaredNorm() + th * th;
 }
+inline double pose_sq_distance(const Pose& a, const Pose& b) { return pose_sq_distance(a, b.p, b.R); }
 
 // Eq. 22, for the study's metrics: 2.67 * metres + radians.
 inline double pose_distance(const Pose& a, const Pose& b) {
