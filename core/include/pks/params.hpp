@@ -250,7 +250,7 @@ inline Params preset_params(Preset p) {
       out.law_damping = 0.03;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
-      out.pull_accel_share = 0.25;
+      out.pull_accel_share = 0.1;
       out.reward.manipulability = 10.0;
       out.alpha = 1.0;
       out.best_hysteresis = 0.1;
