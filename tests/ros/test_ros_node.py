@@ -211,7 +211,7 @@ def main():
         time.sleep(0.3)
         check(rc == 0, "the node exits 0 on SIGINT")
         check(len(cmds) > n_before and last_cmd_zero(), "shutdown: the last command is zero")
-        g.stop(rec)
+        g.stop_recorder(rec, bag)
         g.stop(sim)
         # The damped preset's law is damped least squares (lambda 0.05, docs/c-api.md).
         damping = ["--damping", "0.05"] if PRESET == "damped" else []

@@ -59,7 +59,7 @@ def main():
         play = g.run(["rosbag", "play", "--clock", "-q", "-d", "0.5", twists], timeout=120)
         check(play.returncode == 0, "rosbag play --clock of the twist bag")
         time.sleep(0.5)
-        g.stop(rec)
+        g.stop_recorder(rec, out)
         g.stop(node)
         g.stop(sim)
         r = g.run([g.bin("pks-ros-check"), out, "--replay", KIND, "--seed", str(SEED), "--period", "0.01",

@@ -121,6 +121,19 @@ class Graph:
             _procs.remove(p)
         return rc
 
+    def stop_recorder(self, p, bag, timeout=30.0):
+        """Stops a `rosbag record -O bag` and waits until the bag is closed. SIGINT reaches the
+        whole process group, but the `rosbag` script that stop() waits for can exit before its
+        `record` child has written the index and renamed bag.active to bag (seen on a loaded
+        2-core CI machine). Fails, naming the file, if the bag is not closed within timeout s."""
+        self.stop(p)
+        t0 = time.time()
+        while (not os.path.exists(bag) or os.path.exists(bag + ".active")) and \
+                time.time() - t0 < timeout:
+            time.sleep(0.1)
+        check(os.path.exists(bag) and not os.path.exists(bag + ".active"),
+              "rosbag record closed %s within %.0f s" % (bag, timeout))
+
     def run(self, argv, timeout=60):
         return subprocess.run(argv, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                               timeout=timeout, universal_newlines=True, cwd=self.dir)
