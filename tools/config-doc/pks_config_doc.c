@@ -179,11 +179,12 @@ static int find_list(const char* text, const char** begin, const char** end) {
   return 1;
 }
 
-int main(int argc, char** argv) {
-  buf_t want = {NULL, 0, 0};
+/* The work of main; *text_out is the file read (main frees it and the rendered list on every
+   path, so the sanitized build's leak check passes). */
+static int run(int argc, char** argv, const buf_t* w, char** text_out) {
+  const buf_t want = *w;
   const char *text, *b, *e;
   size_t n;
-  render(&want);
   if (argc == 1) {
     fputs(want.p, stdout);
     return 0;
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "usage: pks-config-doc [--check FILE | --write FILE]\n");
     return 2;
   }
-  text = read_all(argv[2], &n);
+  text = *text_out = read_all(argv[2], &n);
   if (text == NULL) {
     fprintf(stderr, "pks-config-doc: cannot read %s\n", argv[2]);
     return 2;
@@ -229,4 +230,15 @@ int main(int argc, char** argv) {
     printf("wrote %s's parameter list\n", argv[2]);
     return 0;
   }
+}
+
+int main(int argc, char** argv) {
+  buf_t want = {NULL, 0, 0};
+  char* text = NULL;
+  int rc;
+  render(&want);
+  rc = run(argc, argv, &want, &text);
+  free(text);
+  free(want.p);
+  return rc;
 }
