@@ -265,9 +265,9 @@ class Controller {
   // (set_nullspace_target) z is the pull toward it, for every algorithm.
   void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
                  Vec* null) {
+    task_part(in, ev, task);
     // (null set in each case rather than zeroed first: on the target a zeroing is a memset call.)
     if (has_imposed_) {
-      task_part(in, ev, task);
       out->target = imposed_;
       *null = ev.P.project_nullspace(nullspace_pull<N>(chain_, p_, imposed_, in.q),  // eqs. 9-10
                                      law_nullspace_passes(p_));
@@ -275,27 +275,16 @@ class Controller {
     }
     switch (p_.algorithm) {
       case Algorithm::kMinNorm:
-        *task = ev.P.solve(in.twist);  // eq. 1 (damped only near singularities)
-        null->setZero();
-        return;
       case Algorithm::kDamped:
-        ev.P.refactor(p_.damping * p_.damping);  // ev.J: J J^T kept by evaluate
-        *task = ev.P.solve(in.twist);
         null->setZero();
         return;
-      case Algorithm::kGradientProjection:
-        *task = ev.P.solve(in.twist);  // eq. 2
+      case Algorithm::kGradientProjection:  // eq. 2
         *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J, chain_.types()));
         return;
       case Algorithm::kPrediKCT:
-        *task = ev.P.solve(in.twist);
         *null = kct_.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
         return;
       case Algorithm::kPrediKCS: {
-        // law_damping: damped least squares, as in the rollouts (PrediKCS::evaluate).
-        // (ev.P holds ev.J: the refactor reuses evaluate's J J^T.)
-        if (p_.law_damping > 0.0) ev.P.refactor(p_.law_damping * p_.law_damping);
-        *task = ev.P.solve(in.twist);
         Vec target;
         if (!kcs_.best(&target, nullptr)) {
           out->flags |= kFlagNoTarget;
@@ -312,11 +301,12 @@ class Controller {
     null->setZero();
   }
 
-  // The task part J^+ u of the algorithm's law alone (an imposed target's fast path): the
-  // factorization and damping its own fast path uses (PrediKCT's and gradient projection's
-  // are the cycle's). Cost: at most one factorization and one solve.
+  // The task part J^+ u of the algorithm's law, with the cycle's factorization: eq. 1 (damped
+  // only near singularities) for min-norm, gradient projection and PrediKCT; damped least
+  // squares with the constant damping for the damped baseline, and with law_damping for PrediKCS
+  // when set (as in the rollouts, PrediKCS::evaluate). ev.P holds ev.J: the refactor reuses
+  // evaluate's J J^T. Cost: at most one LDL^T and one solve.
   void task_part(const StepInput<N>& in, ChainEval<N>& ev, Vec* task) const {
-    // (ev.P holds ev.J: the refactor reuses evaluate's J J^T, as fast_path's cases do.)
     if (p_.algorithm == Algorithm::kDamped) ev.P.refactor(p_.damping * p_.damping);
     if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0)
       ev.P.refactor(p_.law_damping * p_.law_damping);
