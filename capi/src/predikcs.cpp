@@ -547,6 +547,16 @@ pks_status_t check_budget(const Common& c, const pks_budget_t& b) {
   return PKS_OK;
 }
 
+// Whether every joint of q is in range: a bounded joint within its limits in use widened by
+// margin, a continuous one within PKS_CONTINUOUS_Q_MAX_RAD (pks_step's q, a nullspace target).
+inline bool joints_in_range(const pks::Chain<N>& ch, const double* q, double margin) {
+  for (int j = 0; j < N; ++j)  // bound: N joints
+    if (ch.bounded(j) ? !(q[j] >= ch.lower()[j] - margin && q[j] <= ch.upper()[j] + margin)
+                      : !(std::fabs(q[j]) <= PKS_CONTINUOUS_Q_MAX_RAD))
+      return false;
+  return true;
+}
+
 template <class P>
 pks_status_t check_input(const Instance<P>& x, const pks_input_t& in, const pks_budget_t& b) {
   const Common& c = x.c;
@@ -563,13 +573,7 @@ pks_status_t check_input(const Instance<P>& x, const pks_input_t& in, const pks_
     return PKS_ERR_OUT_OF_RANGE;
   const pks_status_t bs = check_budget(c, b);
   if (bs != PKS_OK) return bs;
-  const double margin = c.cfg.q_margin_rad;
-  for (int j = 0; j < N; ++j) {  // bound: N joints
-    const double q = in.q_rad[j];
-    if (ch.bounded(j) ? !(q >= ch.lower()[j] - margin && q <= ch.upper()[j] + margin)
-                      : !(std::fabs(q) <= PKS_CONTINUOUS_Q_MAX_RAD))
-      return PKS_ERR_JOINT_OUT_OF_RANGE;
-  }
+  if (!joints_in_range(ch, in.q_rad, c.cfg.q_margin_rad)) return PKS_ERR_JOINT_OUT_OF_RANGE;
   if (c.stepped && in.now_s < c.last_now_s) return PKS_ERR_TIME_BACKWARDS;
   if (in.twist_time_s > in.now_s) return PKS_ERR_TWIST_FROM_FUTURE;
   return PKS_OK;
@@ -849,15 +853,8 @@ pks_status_t set_nullspace_target_impl(Instance<P>& x, const double* q, std::int
   if (c.h.busy) return fail(c, PKS_ERR_REENTRANT);
   if (n != N) return fail(c, PKS_ERR_SIZE);
   if (!all_finite(q, N)) return fail(c, PKS_ERR_NOT_FINITE);
-  const pks::Chain<N>& ch = x.ctl.chain();
-  pks::VecN<N> target;
-  for (int j = 0; j < N; ++j) {  // bound: N joints
-    if (ch.bounded(j) ? !(q[j] >= ch.lower()[j] && q[j] <= ch.upper()[j])
-                      : !(std::fabs(q[j]) <= PKS_CONTINUOUS_Q_MAX_RAD))
-      return fail(c, PKS_ERR_JOINT_OUT_OF_RANGE);
-    target(j) = q[j];
-  }
-  x.ctl.set_nullspace_target(target);
+  if (!joints_in_range(x.ctl.chain(), q, 0.0)) return fail(c, PKS_ERR_JOINT_OUT_OF_RANGE);
+  x.ctl.set_nullspace_target(Eigen::Map<const pks::VecN<N>>(q));
   return PKS_OK;
 }
 
