@@ -7,8 +7,6 @@
 
 namespace pks_study {
 
-namespace {
-
 pks::Pose fk_pose(const pks::RobotModel& robot, const Vec7& q) {
   pks::Pose p;
   double rot[9];
@@ -16,8 +14,6 @@ pks::Pose fk_pose(const pks::RobotModel& robot, const Vec7& q) {
   p.R = Eigen::Map<const pks::Mat3>(rot);
   return p;
 }
-
-}  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& sc, const pks::RobotModel& robot, const OperatorParams& op,
                        const SimOperator& oper, const Vec7& q0, bool check_timeout)

@@ -26,14 +26,6 @@ const pks::RobotModel& robot_of(const Scenario& sc) {
   return *m;
 }
 
-pks::Pose fk_pose(const pks::RobotModel& robot, const Vec7& q) {
-  pks::Pose p;
-  double rot[9];
-  robot.fk(q.data(), p.p.data(), rot);
-  p.R = Eigen::Map<const pks::Mat3>(rot);
-  return p;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

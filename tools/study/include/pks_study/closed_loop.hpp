@@ -33,6 +33,9 @@
 
 namespace pks_study {
 
+// The end-effector pose at q (the robot's generated FK). Cost: one FK.
+pks::Pose fk_pose(const pks::RobotModel& robot, const Vec7& q);
+
 class ClosedLoop {
  public:
   enum class Event {
