@@ -8,7 +8,8 @@
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
-#                or until FUZZ_RUNS executions each if that comes first (docs/testing.md);
+#                or until FUZZ_RUNS executions each if that comes first, FUZZ_JOBS of them at
+#                once (default 1; docs/testing.md);
 #                make fuzz-coverage the line coverage of capi/ and core/ from their corpora
 #   make config-doc  rewrites docs/c-api.md's parameter list from the configuration table
 #                (capi/config/pks_config_table.h; test capi_doc_config_table checks it)
@@ -29,6 +30,7 @@ ASAN_BUILD ?= build/asan
 FUZZ_BUILD ?= build/clang-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 0
+FUZZ_JOBS ?= 1
 FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
@@ -87,7 +89,7 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	cmake -S . -B $(FUZZ_BUILD) -DPKS_FUZZ_SECONDS=$(FUZZ_SECONDS) -DPKS_FUZZ_RUNS=$(FUZZ_RUNS) > /dev/null
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pks_fuzzers
 	cd $(FUZZ_BUILD) || exit 1; rc=0; ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-		ctest --output-on-failure -V -L fuzz > fuzz.log 2>&1 || rc=$$?; \
+		ctest --output-on-failure -V -j $(FUZZ_JOBS) -L fuzz > fuzz.log 2>&1 || rc=$$?; \
 		grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|Test +#|tests passed|tests failed" fuzz.log; \
 		[ $$rc -eq 0 ] || { tail -50 fuzz.log; echo "make fuzz: failed, full log in $(FUZZ_BUILD)/fuzz.log"; exit 1; }
 

@@ -6,7 +6,7 @@
 # in build/clang-fuzz). It is registered with CTest (label `fuzz`) to run for SECONDS (default 60) over
 # a copy of its committed seed corpus, so the committed corpus is never written to.
 # `make fuzz FUZZ_SECONDS=N` runs every harness for N seconds; FUZZ_RUNS=M (PKS_FUZZ_RUNS) stops
-# each after M executions if that comes first.
+# each after M executions if that comes first; FUZZ_JOBS=J runs J of them at once (ctest -j).
 function(pks_add_fuzzer)
   cmake_parse_arguments(F "" "NAME;CORPUS;SECONDS" "SOURCES;LIBS" ${ARGN})
   if(NOT PKS_FUZZ)
@@ -26,5 +26,5 @@ function(pks_add_fuzzer)
                    -DWORK=${_work} -DSECONDS=${F_SECONDS} -DRUNS=${PKS_FUZZ_RUNS}
                    -P ${CMAKE_SOURCE_DIR}/cmake/RunFuzzer.cmake)
   math(EXPR _timeout "${F_SECONDS} + 120")
-  set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT ${_timeout} RUN_SERIAL TRUE)
+  set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT ${_timeout})
 endfunction()
