@@ -63,9 +63,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 5
+#define PKS_VERSION_MINOR 6
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.5.0"
+#define PKS_VERSION_STRING "0.6.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -86,7 +86,7 @@ const char* pks_version_string(void);
  * library version (the library static_asserts that its state fits, with some headroom so that a
  * patch release does not change them). pks_controller_size() returns the same numbers. */
 #define PKS_CONTROLLER_SIZE_DESKTOP 7864320u /* 7.5 MiB */
-#define PKS_CONTROLLER_SIZE_MCU 114688u      /* 112 KiB */
+#define PKS_CONTROLLER_SIZE_MCU 73728u       /* 72 KiB */
 #define PKS_CONTROLLER_ALIGN 16u
 
 /* Limits on inputs that are not configuration: beyond them a value is an error, not a state. */

@@ -1113,7 +1113,7 @@ pks_status_t pks_get_diagnostics(const pks_controller_t* ctl, pks_diagnostics_t*
   return dispatch_const(ctl, [&](const auto& x) -> pks_status_t {
     if (out == nullptr) return PKS_ERR_NULL;
     *out = x.c.diag;
-    const pks::SearchStats& s = x.ctl.predikcs().stats();
+    const pks::SearchStats s = x.ctl.search_stats();
     out->arms_alive =
         x.c.cfg.algorithm == PKS_ALGORITHM_PREDIKCS ? x.ctl.predikcs().alive_arms() : 0;
     out->rollouts = s.rollouts;

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <cstdint>
+#include <new>  // placement new only (SearchState): no allocation
+#include <type_traits>
 
 #include "pks/executor.hpp"
 #include "pks/params.hpp"
@@ -94,6 +96,7 @@ class Controller {
     if (st != CoreStatus::kOk) return st;
     if (!chain_.init(robot)) return CoreStatus::kRobotMismatch;
     p_ = p;
+    search_.activate(p.algorithm);
     rng_.reseed(p.seed);
     op_.configure(p);
     op_.reset_commands();
@@ -142,9 +145,15 @@ class Controller {
   const OpModel& operator_model() const { return op_; }
   const Chain<N>& chain() const { return chain_; }
   const Params& params() const { return p_; }
-  const PrediKCS<Profile>& predikcs() const { return kcs_; }
-  PrediKCS<Profile>& predikcs() { return kcs_; }
-  const PrediKCT<Profile>& predikct() const { return kct_; }
+  // The search state, which exists only for its algorithm (SearchState): predikcs() only when
+  // params().algorithm is PrediKCS, predikct() only when it is PrediKCT.
+  const PrediKCS<Profile>& predikcs() const { return search_.kcs; }
+  PrediKCS<Profile>& predikcs() { return search_.kcs; }
+  const PrediKCT<Profile>& predikct() const { return search_.kct; }
+  // PrediKCS's counters, zero for every other algorithm. O(1).
+  SearchStats search_stats() const {
+    return p_.algorithm == Algorithm::kPrediKCS ? search_.kcs.stats() : SearchStats{};
+  }
   Rng& rng() { return rng_; }
 
   // One control cycle. Inputs must be finite and validated by the caller (the C ABI does).
@@ -218,8 +227,8 @@ class Controller {
     out->qdot = qdot;
 
     if (p_.algorithm == Algorithm::kPrediKCS) {
-      kcs_.settle(&rng_);  // a batch of rollout lanes ends with the cycle
-      kcs_.begin_cycle(in.now_s, in.q, in.v, &op_);
+      search_.kcs.settle(&rng_);  // a batch of rollout lanes ends with the cycle
+      search_.kcs.begin_cycle(in.now_s, in.q, in.v, &op_);
       out->search_units = run_search(budget);
     }
   }
@@ -239,9 +248,11 @@ class Controller {
   // Forgets the search window, the tree's memory and the commands (not goals, not parameters,
   // not an imposed nullspace target).
   void reset() {
-    kcs_.settle(&rng_);
-    kcs_.reset();
-    kct_.reset();
+    if (p_.algorithm == Algorithm::kPrediKCS) {
+      search_.kcs.settle(&rng_);
+      search_.kcs.reset();
+    }
+    if (p_.algorithm == Algorithm::kPrediKCT) search_.kct.reset();
     op_.reset_commands();
     op_.reset_belief();
     last_qdot_.setZero();
@@ -250,13 +261,13 @@ class Controller {
 
  private:
   void configure_algorithms() {
-    if (p_.algorithm == Algorithm::kPrediKCS) kcs_.init(p_, &chain_);
-    if (p_.algorithm == Algorithm::kPrediKCT) kct_.init(p_, &chain_);
+    if (p_.algorithm == Algorithm::kPrediKCS) search_.kcs.init(p_, &chain_);
+    if (p_.algorithm == Algorithm::kPrediKCT) search_.kct.init(p_, &chain_);
   }
 
   std::int64_t run_search(const Budget& b) {
-    if (b.now_ns == nullptr) return kcs_.search(b.steps, &rng_, [] { return false; });
-    return kcs_.search(b.steps, &rng_,
+    if (b.now_ns == nullptr) return search_.kcs.search(b.steps, &rng_, [] { return false; });
+    return search_.kcs.search(b.steps, &rng_,
                        [&b] { return b.now_ns(b.clock_ctx) >= b.deadline_ns; });
   }
 
@@ -282,18 +293,18 @@ class Controller {
         *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J, chain_.types()));
         return;
       case Algorithm::kPrediKCT:
-        *null = kct_.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
+        *null = search_.kct.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
         return;
       case Algorithm::kPrediKCS: {
         Vec target;
-        if (!kcs_.best(&target, nullptr)) {
+        if (!search_.kcs.best(&target, nullptr)) {
           out->flags |= kFlagNoTarget;
           null->setZero();
           return;
         }
         out->target = target;
-        *null = ev.P.project_nullspace(kcs_.pull(target, in.q),  // eqs. 9-10
-                                       kcs_.nullspace_passes());
+        *null = ev.P.project_nullspace(search_.kcs.pull(target, in.q),  // eqs. 9-10
+                                       search_.kcs.nullspace_passes());
         return;
       }
     }
@@ -463,8 +474,24 @@ class Controller {
   Chain<N> chain_;
   Rng rng_;
   OpModel op_;
-  PrediKCS<Profile> kcs_;
-  PrediKCT<Profile> kct_;
+  // Only the configured algorithm's search state: PrediKCS's window or PrediKCT's tree, never
+  // both (a union; the other algorithms use neither). init() begins the member's lifetime
+  // (default-initialised in place: no zeroing of the window, which the C ABI's memory already
+  // is); both members are trivially destructible, so switching algorithms needs no destructor.
+  union SearchState {
+    SearchState() : none() {}
+    void activate(Algorithm a) {
+      if (a == Algorithm::kPrediKCS) new (&kcs) PrediKCS<Profile>;
+      if (a == Algorithm::kPrediKCT) new (&kct) PrediKCT<Profile>;
+    }
+    struct None {} none;
+    PrediKCS<Profile> kcs;
+    PrediKCT<Profile> kct;
+  };
+  static_assert(std::is_trivially_destructible<PrediKCS<Profile>>::value &&
+                    std::is_trivially_destructible<PrediKCT<Profile>>::value,
+                "SearchState switches members without destructors");
+  SearchState search_;
   Vec last_qdot_ = Vec::Zero();
   Vec last_null_ = Vec::Zero();  // last cycle's executed nullspace term (limit_null_change)
   Vec imposed_ = Vec::Zero();    // the caller's nullspace target (set_nullspace_target)
