@@ -9,7 +9,7 @@
 #   make bench   the benchmarks; figures into build/bench/summary.json
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
 #                or until FUZZ_RUNS executions each if that comes first, FUZZ_JOBS of them at
-#                once (default 1; docs/testing.md);
+#                once (default 1), only those matching FUZZ_ONLY (a regex; docs/testing.md);
 #                make fuzz-coverage the line coverage of capi/ and core/ from their corpora
 #   make config-doc  rewrites docs/c-api.md's parameter list from the configuration table
 #                (capi/config/pks_config_table.h; test capi_doc_config_table checks it)
@@ -31,6 +31,7 @@ FUZZ_BUILD ?= build/clang-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 0
 FUZZ_JOBS ?= 1
+FUZZ_ONLY ?= .
 FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
@@ -89,7 +90,7 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	cmake -S . -B $(FUZZ_BUILD) -DPKS_FUZZ_SECONDS=$(FUZZ_SECONDS) -DPKS_FUZZ_RUNS=$(FUZZ_RUNS) > /dev/null
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target pks_fuzzers
 	cd $(FUZZ_BUILD) || exit 1; rc=0; ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-		ctest --output-on-failure -V -j $(FUZZ_JOBS) -L fuzz > fuzz.log 2>&1 || rc=$$?; \
+		ctest --output-on-failure -V -j $(FUZZ_JOBS) -L fuzz -R '$(FUZZ_ONLY)' > fuzz.log 2>&1 || rc=$$?; \
 		grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|Test +#|tests passed|tests failed" fuzz.log; \
 		[ $$rc -eq 0 ] || { tail -50 fuzz.log; echo "make fuzz: failed, full log in $(FUZZ_BUILD)/fuzz.log"; exit 1; }
 

@@ -6,7 +6,7 @@
  *   - every status is one pks_init documents, and *out is NULL exactly on error;
  *   - a refused init leaves no controller in the memory (once the memory checks passed);
  *   - an accepted config gives a controller whose limits are the config's, that steps 2 to 9
- *     cycles (searching a few units) within every output guarantee (tests/capi/pks_guarantees.h), and that a second
+ *     cycles (1 or 2 for a desktop PrediKCT; searching a few units) within every output guarantee (tests/capi/pks_guarantees.h), and that a second
  *     init of the same config accepts too (init is a function of the config alone).
  * Built with -fsanitize=fuzzer,address,undefined (fuzz/config/CMakeLists.txt). */
 #include <math.h>
@@ -71,9 +71,14 @@ static void run_controller(pks_controller_t* c, const pks_config_t* cfg, pks_fuz
   pks_robot_info_t info;
   double q[PKS_MAX_DOF], now = 0.0;
   /* A few cycles with a few search units each: enough to reach every path an accepted config
-   * opens (the stale ramp included), cheap enough for volume. */
+   * opens (the stale ramp included), cheap enough for volume. A desktop PrediKCT builds its
+   * whole tree every cycle (up to 259 nodes: three quarters of this harness's time in a long
+   * campaign, measured with perf), so it runs one or two cycles; the mcu's smaller tree reaches
+   * the stale ramp and the later cycles. */
   const uint8_t plan = fz_u8(s);
-  const int cycles = 2 + plan % 8;
+  const int big_tree =
+      cfg->profile == PKS_PROFILE_DESKTOP && cfg->algorithm == PKS_ALGORITHM_PREDIKCT;
+  const int cycles = big_tree ? 1 + plan % 2 : 2 + plan % 8;
   const int64_t units = (plan >> 3) % 9;
   int i, j;
   PKS_FUZZ_CHECK(pks_checker_begin(&k, c, cfg) == 0, "robot info");
