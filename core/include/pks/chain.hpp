@@ -66,9 +66,8 @@ class Chain {
     out->P.factor(out->J, 0.0);
     out->m = out->P.manipulability();
     out->lambda2 = 0.0;
-    if (!(out->m >= m0) && damping_max > 0.0) {
-      const double r = m0 > 0.0 ? 1.0 - out->m / m0 : 1.0;
-      out->lambda2 = damping_max * damping_max * r * r;
+    if (damping_applies(out->m, damping_max, m0)) {
+      out->lambda2 = damping_lambda2(out->m, damping_max, m0);
       out->P.refactor(out->lambda2);  // J J^T kept from the undamped factor
     }
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <Eigen/Geometry>
 
+#include "pks/lanes.hpp"
 #include "pks/math.hpp"
 #include "pks/robot_model.hpp"
 
@@ -410,17 +411,27 @@ template <int N>
   return g;
 }
 
+// Nakamura-Hanafusa damping, the one rule of Chain::evaluate, the rollout lanes and PrediKCT's
+// lanes: it applies where m is below the manipulability threshold m0 (and damping is on), and
+// there lambda^2 = damping_max^2 (1 - m/m0)^2 (damping_max^2 when m0 is 0). T is a double or a
+// lanes::V (then a mask per lane).
+template <class T>
+inline auto damping_applies(T m, double damping_max, double m0) {
+  using M = decltype(lanes::mask_not(m >= m0));
+  return damping_max > 0.0 ? lanes::mask_not(m >= m0) : M{};
+}
+template <class T>
+inline T damping_lambda2(T m, double damping_max, double m0) {
+  const T r = m0 > 0.0 ? 1.0 - m / m0 : T{} + 1.0;
+  return damping_max * damping_max * r * r;
+}
+
 // Wraps an angle to [-pi, pi]. Identity inside one turn; within a few ulp of std::remainder
 // for |x| < 1e6 rad (cheaper: no libm call on the common path). Inline: it sits in every
-// rollout step.
+// rollout step. The reduction is lanes::wrap_reduce, the lanes' too.
 inline double wrap_angle(double x) {
   if (x >= -kPi && x <= kPi) return x;
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, no libm
-  const double k = (x * (1.0 / kTwoPi) + kMagic) - kMagic;
-  double r = x - k * kTwoPi;
-  if (r > kPi) r -= kTwoPi;
-  if (r < -kPi) r += kTwoPi;
-  return r;
+  return lanes::wrap_reduce(x);
 }
 
 // a - b for two joint values; for continuous joints the shortest signed difference in

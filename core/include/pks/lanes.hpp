@@ -81,6 +81,13 @@ template <class T>
 inline T select(Mask m, T a, T b) {
   return m ? a : b;
 }
+// One double is a kernel's other value type: a kernel written once as a template on T (a double
+// or a V) takes these for the lane operations, so that the scalar code and the lanes are one
+// definition and the same operations (pks::wrap_angle and wrap_reduce below, the damping rule in
+// pks/kinematics.hpp). A comparison of doubles is a bool, its negation !, its select a branch.
+inline double select(bool m, double a, double b) { return m ? a : b; }
+inline bool mask_not(bool m) { return !m; }
+inline Mask mask_not(Mask m) { return ~m; }
 template <class T>
 inline T vabs(T x) {  // fabs: clears the sign bit (exact)
   return reinterpret_cast<T>(reinterpret_cast<Mask>(x) & (Mask{} + 0x7fffffffffffffffLL));
@@ -174,16 +181,22 @@ inline unsigned bits(Mask m) {
 #endif
 }
 
-// wrap_angle() per lane: the identity inside [-pi, pi], else its reduction.
+// wrap_angle()'s reduction to [-pi, pi] without its range test, for T a double or a V: inside
+// [-pi, pi] it returns x itself or, at +-pi, -+pi. The one definition of the reduction: the
+// scalar wrap_angle, the lanes' and the Voronoi scan's distances (pks/predikcs.hpp) take it.
 template <class T>
-inline T wrap_angle(T x) {
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as pks::wrap_angle
-  const Mask inside = (x >= -kPi) & (x <= kPi);
+inline T wrap_reduce(T x) {
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, no libm
   const T k = (x * (1.0 / kTwoPi) + kMagic) - kMagic;
   T r = x - k * kTwoPi;
   r = select(r > kPi, r - kTwoPi, r);
   r = select(r < -kPi, r + kTwoPi, r);
-  return select(inside, x, r);
+  return r;
+}
+// wrap_angle() per lane: the identity inside [-pi, pi], else its reduction.
+template <class T>
+inline T wrap_angle(T x) {
+  return select((x >= -kPi) & (x <= kPi), x, wrap_reduce(x));
 }
 
 // Eigen's fixed-size sums (products, norms, traces with EIGEN_DONT_VECTORIZE) add in halves:

@@ -447,16 +447,13 @@ class PrediKCS {
     return lanes::Halves<0, N>::of(sq);
   }
   void squares(const double* a, const double* b, int j0, int j1, double* sq) const {
-    constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as wrap_angle()
-    for (int j = j0; j < j1; ++j) {  // bound: N joints
-      double d = a[j] - b[j];
-      if (wrapped_[j]) {
-        const double k = (d * (1.0 / kTwoPi) + kMagic) - kMagic;
-        d -= k * kTwoPi;
-        d = d > kPi ? d - kTwoPi : (d < -kPi ? d + kTwoPi : d);
-      }
-      sq[j] = d * d;
-    }
+    for (int j = j0; j < j1; ++j) sq[j] = square(j, a[j] - b[j]);  // bound: N joints
+  }
+  // Joint j's term of dist2 for the difference d: a double, or a V of kLanes slots' differences.
+  template <class T>
+  T square(int j, T d) const {
+    if (wrapped_[j]) d = lanes::wrap_reduce(d);
+    return d * d;
   }
   // dist2(a, b) < bound, stopping after the first half of the joints when its sum already
   // reaches the bound: the pairwise sum's top split is that half plus the rest, and adding a
@@ -496,20 +493,11 @@ class PrediKCS {
     if constexpr (Profile::kRolloutLanes) {
       using lanes::V;
       constexpr int W = lanes::kLanes;
-      constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52, as squares()
       for (int b = 0; b < Profile::kMaxArms / W; ++b) {  // bound: kMaxArms / kLanes
         const lanes::Mask live = lanes::load<lanes::Mask>(reinterpret_cast<const double*>(live_lanes_[b]));
         if (lanes::bits(live) == 0u) continue;
         V sq[N];
-        for (int j = 0; j < N; ++j) {  // bound: N joints
-          V d = x(j) - lanes::load(cell_lanes_[b][j]);
-          if (wrapped_[j]) {
-            const V k = (d * (1.0 / kTwoPi) + kMagic) - kMagic;
-            d -= k * kTwoPi;
-            d = lanes::select(d > kPi, d - kTwoPi, lanes::select(d < -kPi, d + kTwoPi, d));
-          }
-          sq[j] = d * d;
-        }
+        for (int j = 0; j < N; ++j) sq[j] = square(j, x(j) - lanes::load(cell_lanes_[b][j]));  // bound: N
         unsigned closer = lanes::bits(live & (lanes::Halves<0, N>::of(sq) < db));
         if (best_slot_ >= 0 && best_slot_ / W == b) closer &= ~(1u << (best_slot_ % W));
         if (closer != 0u) return true;

@@ -553,9 +553,8 @@ class PrediKCT {
       store_factor(l, &s);
       if (p_.branch_q > 1) gradient(l, &s);
       t.damping2[l] = 0.0;
-      if (!(m[l] >= m0) && dmax > 0.0) {
-        const double r = m0 > 0.0 ? 1.0 - m[l] / m0 : 1.0;
-        t.damping2[l] = dmax * dmax * r * r;
+      if (damping_applies(m[l], dmax, m0)) {
+        t.damping2[l] = damping_lambda2(m[l], dmax, m0);
         damp = true;
       }
     }

@@ -394,10 +394,10 @@ class RolloutLanes {
     for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
     const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
     lanes::store(m_, m);
-    const Mask need = S.damping_max > 0.0 ? ~(m >= S.damping_m0) : Mask{};
+    const Mask need = damping_applies(m, S.damping_max, S.damping_m0);
     if (lanes::bits(need) != 0u) {
-      const V r = S.damping_m0 > 0.0 ? 1.0 - m / S.damping_m0 : lanes::splat(1.0);
-      const V lambda2 = lanes::select(need, S.damping_max * S.damping_max * r * r, lanes::splat(0.0));
+      const V lambda2 =
+          lanes::select(need, damping_lambda2(m, S.damping_max, S.damping_m0), lanes::splat(0.0));
       V L2[6][6], d2[6], inv2[6];
       Ops::factor(J, lambda2, L2, d2, inv2, &ok);
       for (int c = 0; c < 6; ++c) {  // bound: 6
