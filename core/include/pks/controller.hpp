@@ -476,8 +476,8 @@ class Controller {
   OpModel op_;
   // Only the configured algorithm's search state: PrediKCS's window or PrediKCT's tree, never
   // both (a union; the other algorithms use neither). init() begins the member's lifetime
-  // (default-initialised in place: no zeroing of the window, which the C ABI's memory already
-  // is); both members are trivially destructible, so switching algorithms needs no destructor.
+  // (default-initialised in place: its member initialisers run, nothing else is cleared); both
+  // members are trivially destructible, so switching algorithms needs no destructor.
   union SearchState {
     SearchState() : none() {}
     void activate(Algorithm a) {

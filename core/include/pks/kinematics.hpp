@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 #include <Eigen/Geometry>
 
 #include "pks/lanes.hpp"
@@ -88,6 +89,41 @@ inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
     r(i) = kin_detail::HalvesSum<0, 6>::run(t);
   }
   return r;
+}
+
+// LDL^T of the 6x6 symmetric positive definite A (its lower triangle) into the strictly lower
+// part of L (unit diagonal implied), the pivots d and their inverses inv_d: one division per
+// column and no square root on the critical path, which is the sequential part of a 6x6
+// factorization. The one definition for a double (PseudoInverse) and for lanes (the rollout
+// lanes' LaneOps::factor): T a double, or a lanes::V with one factorization per lane. Returns
+// whether every pivot is positive (a mask per lane); a double stops at the first pivot that is
+// not, leaving the rest unwritten, the lanes go on (each lane's values are its own) and the
+// caller zeroes the failed lanes. Cost: 6^3/6 multiply-adds and 6 divisions.
+template <class T>
+inline auto ldl6(const T (&A)[6][6], T (&L)[6][6], T (&d)[6], T (&inv_d)[6]) {
+  auto ok = lanes::all_set(T{});
+  // Fixed trip counts, unrolled completely; unrolling keeps each sum's order: the same bits.
+#pragma GCC unroll 6
+  for (int c = 0; c < 6; ++c) {  // bound: 6 columns
+    T dc = A[c][c];
+#pragma GCC unroll 6
+    for (int k = 0; k < c; ++k) dc -= L[c][k] * L[c][k] * d[k];  // bound: c
+    if constexpr (std::is_same<T, double>::value) {
+      if (!(dc > 0.0)) return false;
+    } else {
+      ok &= dc > 0.0;
+    }
+    d[c] = dc;
+    inv_d[c] = 1.0 / dc;
+#pragma GCC unroll 6
+    for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
+      T acc = A[r][c];
+#pragma GCC unroll 6
+      for (int k = 0; k < c; ++k) acc -= L[r][k] * L[c][k] * d[k];  // bound: c
+      L[r][c] = acc * inv_d[c];
+    }
+  }
+  return ok;
 }
 
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
@@ -255,32 +291,15 @@ class PseudoInverse {
   // triangle, J J^T, untouched). L unit lower triangular: one division per column and no
   // square root on the critical path, which is the sequential part of a 6x6 factorization.
   bool ldl(const double (&A)[6][6]) {
-    ok_ = false;
-#pragma GCC unroll 6
-    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      double d = A[c][c];
-#pragma GCC unroll 6
-      for (int k = 0; k < c; ++k) d -= L_[c][k] * L_[c][k] * d_[k];  // bound: c
-      if (!(d > 0.0)) {
-        // Leave no indeterminate value behind (the object may still be copied).
-        for (int r = 0; r < 6; ++r) {  // bound: 6 rows
-          d_[r] = inv_d_[r] = 0.0;
-          for (int k = 0; k < r; ++k) L_[r][k] = 0.0;  // bound: r (the strictly lower part)
-        }
-        return false;
-      }
-      d_[c] = d;
-      inv_d_[c] = 1.0 / d;
-#pragma GCC unroll 6
-      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
-        double acc = A[r][c];
-#pragma GCC unroll 6
-        for (int k = 0; k < c; ++k) acc -= L_[r][k] * L_[c][k] * d_[k];  // bound: c
-        L_[r][c] = acc * inv_d_[c];
+    ok_ = ldl6(A, L_, d_, inv_d_);
+    if (!ok_) {
+      // Leave no indeterminate value behind (the object may still be copied).
+      for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+        d_[r] = inv_d_[r] = 0.0;
+        for (int k = 0; k < r; ++k) L_[r][k] = 0.0;  // bound: r (the strictly lower part)
       }
     }
-    ok_ = true;
-    return true;
+    return ok_;
   }
 
   // Left uninitialised until factor(): a PseudoInverse is a per-cycle temporary, and zeroing

@@ -88,6 +88,8 @@ inline T select(Mask m, T a, T b) {
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline bool mask_not(bool m) { return !m; }
 inline Mask mask_not(Mask m) { return ~m; }
+inline bool all_set(double) { return true; }  // a mask with every lane set, for T's mask type
+inline Mask all_set(V) { return Mask{} - 1; }
 template <class T>
 inline T vabs(T x) {  // fabs: clears the sign bit (exact)
   return reinterpret_cast<T>(reinterpret_cast<Mask>(x) & (Mask{} + 0x7fffffffffffffffLL));

@@ -40,7 +40,7 @@ struct LaneOps {
   static Mask all() { return Mask{} - 1; }
 
   // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves).
-  static void factor(const V* J, V damping2, V (*L)[6], V* d, V* inv_d, Mask* ok_out) {
+  static void factor(const V* J, V damping2, V (&L)[6][6], V (&d)[6], V (&inv_d)[6], Mask* ok_out) {
     V A[6][6];
     for (int r = 0; r < 6; ++r) {  // bound: 6 rows
       for (int c = 0; c <= r; ++c) {  // bound: r + 1
@@ -50,19 +50,7 @@ struct LaneOps {
       }
       A[r][r] += damping2;
     }
-    Mask ok = all();
-    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      V dc = A[c][c];
-      for (int k = 0; k < c; ++k) dc -= L[c][k] * L[c][k] * d[k];  // bound: c
-      ok &= dc > 0.0;
-      d[c] = dc;
-      inv_d[c] = 1.0 / dc;
-      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c
-        V acc = A[r][c];
-        for (int k = 0; k < c; ++k) acc -= L[r][k] * L[c][k] * d[k];  // bound: c
-        L[r][c] = acc * inv_d[c];
-      }
-    }
+    const Mask ok = ldl6(A, L, d, inv_d);
     const V zero = lanes::splat(0.0);
     for (int r = 0; r < 6; ++r) {  // bound: 6
       d[r] = lanes::select(ok, d[r], zero);
