@@ -19,6 +19,7 @@
 #include "pks/executor.hpp"
 #include "pks/operator_model.hpp"
 #include "pks/rollout_lanes.hpp"
+#include "pks/voronoi.hpp"
 
 namespace pks {
 
@@ -88,8 +89,8 @@ class PrediKCS {
     chain_ = chain;
     sz_ = sizes_for(p);
     plant_ = chain->plant_limits(p.accel_limit, p.plant_substep_s);
+    cells_.init(*chain);
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      wrapped_[j] = !chain->bounded(j);
       const double range = chain->bounded(j) ? chain->upper()[j] - chain->lower()[j] : kTwoPi;
       sigma_[j] = std::sqrt(p.voo_sigma_frac * range);  // the original's variance convention
     }
@@ -193,7 +194,7 @@ class PrediKCS {
   }
   const SearchStats& stats() const { return stats_; }
   // The Voronoi cells' squared joint-space distance (tests compare it with Chain::difference).
-  double voronoi_dist2(const Vec& a, const Vec& b) const { return dist2(a.data(), b.data()); }
+  double voronoi_dist2(const Vec& a, const Vec& b) const { return cells_.dist2(a.data(), b.data()); }
   // Whether an arm with exactly this target is alive in the window (tests). O(kMaxArms).
   bool target_alive(const Vec& target) const {
     for (int i = 0; i < Profile::kMaxArms; ++i)  // bound: kMaxArms
@@ -426,87 +427,19 @@ class PrediKCS {
     has_best_ = true;
   }
 
-  // Alive flag of a slot, mirrored in live_ for the Voronoi scan.
+  // Alive flag of a slot, mirrored in the Voronoi cells.
   void set_alive(int slot, bool v) {
     arms_[slot].alive = v;
-    live_[slot] = v;
-    if constexpr (Profile::kRolloutLanes)
-      live_lanes_[slot / lanes::kLanes][slot % lanes::kLanes] = v ? -1 : 0;
-  }
-
-  // Joint-space distance used for the Voronoi cells (continuous joints wrapped), squared.
-  // Continuous joints take wrap_angle()'s reduction without its range test (a branch the scan
-  // of the window would mispredict about half the time): inside [-pi, pi] the reduction returns
-  // d itself or, at +-pi, -+pi, so the square is wrap_angle's. The squares are summed in the
-  // order of Eigen's fixed-size squaredNorm() (pairwise halves, lanes::Halves),
-  // so the result is Chain::difference(a, b).squaredNorm() bit for bit
-  // (tests/core/test_controllers.cpp). Cost: N differences.
-  double dist2(const double* a, const double* b) const {
-    double sq[N];
-    squares(a, b, 0, N, sq);
-    return lanes::Halves<0, N>::of(sq);
-  }
-  void squares(const double* a, const double* b, int j0, int j1, double* sq) const {
-    for (int j = j0; j < j1; ++j) sq[j] = square(j, a[j] - b[j]);  // bound: N joints
-  }
-  // Joint j's term of dist2 for the difference d: a double, or a V of kLanes slots' differences.
-  template <class T>
-  T square(int j, T d) const {
-    if (wrapped_[j]) d = lanes::wrap_reduce(d);
-    return d * d;
-  }
-  // dist2(a, b) < bound, stopping after the first half of the joints when its sum already
-  // reaches the bound: the pairwise sum's top split is that half plus the rest, and adding a
-  // non-negative number never decreases a sum in rounding, so the answer is the full sum's.
-  bool closer_than(const double* a, const double* b, double bound) const {
-    constexpr int kHalf = N / 2;
-    double sq[N];
-    squares(a, b, 0, kHalf, sq);
-    const double first = lanes::Halves<0, kHalf>::of(sq);
-    if (!(first < bound)) return false;
-    squares(a, b, kHalf, N, sq);
-    return first + lanes::Halves<kHalf, N - kHalf>::of(sq) < bound;
+    cells_.set_alive(slot, v);
   }
 
   // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive
-  // arm. Scans the compact copy of the targets (cell_, live_: ~N doubles per arm, instead of
-  // touching each arm's rollouts' cache lines). Cost: O(alive arms * N), exits at the first
-  // closer arm.
+  // arm (VoronoiCells). Cost: O(alive arms * N), exits at the first closer arm.
   bool in_best_cell(const Vec& x) const {
-    const double db = dist2(x.data(), best_target_.data());
-    if constexpr (Profile::kRolloutLanes)
-      if (p_.rollout_lanes) return !any_closer_lanes(x, db);
-    int s = head_ - count_;
-    if (s < 0) s += Profile::kMaxArms;
-    for (int i = 0; i < count_; ++i) {  // bound: kMaxArms
-      if (s != best_slot_ && live_[s] && closer_than(x.data(), cell_[s], db)) return false;
-      if (++s == Profile::kMaxArms) s = 0;
-    }
-    return true;
-  }
-
-  // in_best_cell's scan kLanes slots at a time over the blocked copy cell_lanes_: whether an
-  // alive arm other than the best is closer to x than db. Each lane computes dist2() of its slot
-  // (the same operations, so the same bits); which slot is found first does not matter.
-  // Cost: kMaxArms / kLanes blocks of N lane differences, exits at the first closer arm.
-  bool any_closer_lanes(const Vec& x, double db) const {
-    if constexpr (Profile::kRolloutLanes) {
-      using lanes::V;
-      constexpr int W = lanes::kLanes;
-      for (int b = 0; b < Profile::kMaxArms / W; ++b) {  // bound: kMaxArms / kLanes
-        const lanes::Mask live = lanes::load<lanes::Mask>(reinterpret_cast<const double*>(live_lanes_[b]));
-        if (lanes::bits(live) == 0u) continue;
-        V sq[N];
-        for (int j = 0; j < N; ++j) sq[j] = square(j, x(j) - lanes::load(cell_lanes_[b][j]));  // bound: N
-        unsigned closer = lanes::bits(live & (lanes::Halves<0, N>::of(sq) < db));
-        if (best_slot_ >= 0 && best_slot_ / W == b) closer &= ~(1u << (best_slot_ % W));
-        if (closer != 0u) return true;
-      }
-      return false;
-    } else {
-      (void)x, (void)db;
-      return false;
-    }
+    int first = head_ - count_;
+    if (first < 0) first += Profile::kMaxArms;
+    return cells_.in_cell(x, best_target_, best_slot_, first, count_,
+                          Profile::kRolloutLanes && p_.rollout_lanes);
   }
 
   Vec uniform_target(Rng* rng) const {
@@ -565,7 +498,7 @@ class PrediKCS {
       start_arm(x);
       return;
     }
-    const double d = dist2(x.data(), best_target_.data());
+    const double d = cells_.dist2(x.data(), best_target_.data());
     if (d < draw_.closest_d) {
       draw_.closest_d = d;
       draw_.closest = x;
@@ -587,10 +520,7 @@ class PrediKCS {
     Arm& a = arms_[slot];
     set_alive(slot, false);  // not visible to the window until its rollouts are done
     a.target = target;
-    for (int j = 0; j < N; ++j) cell_[slot][j] = target(j);  // bound: N joints
-    if constexpr (Profile::kRolloutLanes)
-      for (int j = 0; j < N; ++j)  // bound: N joints
-        cell_lanes_[slot / lanes::kLanes][j][slot % lanes::kLanes] = target(j);
+    cells_.set_target(slot, target);
     a.t_gen = now_;
     a.n_rollouts = 0;
     a.eval_cycle = 0;
@@ -833,17 +763,7 @@ class PrediKCS {
   using Lanes = RolloutLanes<N, Profile::kMaxSteps>;
   Batch batch_;
   typename std::conditional<Profile::kRolloutLanes, Lanes, NoLanes>::type lanes_;
-  double cell_[Profile::kMaxArms][N] = {};  // arms_[i].target, compact (in_best_cell)
-  bool live_[Profile::kMaxArms] = {};       // arms_[i].alive
-  // The same, blocked for the lanes' scan: slot s is lane s % kLanes of block s / kLanes.
-  static constexpr int kCellBlocks = Profile::kRolloutLanes ? Profile::kMaxArms / lanes::kLanes : 1;
-  static_assert(!Profile::kRolloutLanes || Profile::kMaxArms % lanes::kLanes == 0,
-                "kMaxArms must be a multiple of the lane count");
-  double cell_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1][Profile::kRolloutLanes ? N : 1]
-                    [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
-  std::int64_t live_lanes_[Profile::kRolloutLanes ? kCellBlocks : 1]
-                       [Profile::kRolloutLanes ? lanes::kLanes : 1] = {};
-  bool wrapped_[N] = {};                    // continuous joints (distances wrapped)
+  VoronoiCells<N, Profile::kMaxArms, Profile::kRolloutLanes> cells_;  // the arms' targets, compact
   int head_ = 0, count_ = 0;
   Work work_;
   Draw draw_;
