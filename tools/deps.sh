@@ -9,9 +9,9 @@ set -euo pipefail
 declare -A PKGS
 PKGS[build]="cmake make g++ gcc libeigen3-dev libcmocka-dev libbz2-dev python3 libbenchmark-dev \
 liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libtinyxml2-dev"
-# make test also builds the fuzzers (clang with libFuzzer's runtime) and the install test uses
-# pkg-config.
-PKGS[test]="clang libclang-rt-dev pkg-config"
+# make test also builds the fuzzers (clang with libFuzzer's runtime), the install test uses
+# pkg-config, and the AArch64 bit-identity test (tests/arch) a cross compiler and qemu-user.
+PKGS[test]="clang libclang-rt-dev pkg-config g++-aarch64-linux-gnu qemu-user"
 PKGS[bench]="python3-numpy python3-matplotlib"
 # make can-test / can-demo: qemu boots a Debian kernel with vcan where this kernel has none
 # (tests/can/run-can-kernel-tests.sh fetches that kernel, busybox-static and can-utils with
