@@ -10,7 +10,11 @@
 #pragma once
 
 #include <cstdint>
-#include <new>  // placement new only (SearchState): no allocation
+// Placement new only, in SearchState::activate: it begins the lifetime of the union member
+// inside the controller's own storage (as the C ABI's pks_init does for the whole controller in
+// the caller's memory). No heap: the placement form is inline and references no operator new
+// symbol, which check_symbols_core/predikcs and the embedded firmware's symbol check verify.
+#include <new>
 #include <type_traits>
 
 #include "pks/executor.hpp"
