@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 // A short study run is deterministic: the same seed gives bit-identical results whether it runs
 // on one worker thread or two (every trial's generators depend on seed, participant, task and
-// attempt only), and another seed gives other results.
+// attempt only), and another seed gives other results. A traced run (PKS_STUDY_TRACE_DIR)
+// gives the same results and one row per control cycle.
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "pks_study/sim.hpp"
 
@@ -76,9 +81,47 @@ void test_deterministic(void** state) {
   assert_false(same(a, c));
 }
 
+// PKS_STUDY_TRACE_DIR: one CSV per attempt with a header and a row per control cycle; the
+// results are those of the untraced run.
+void test_trace(void** state) {
+  (void)state;
+  const pks_study::Scenario sc = pks_study::parse_scenario(kShort, "short.scenario", ".");
+  pks_study::StudyOptions o;
+  o.seed = 42;
+  o.progress = false;
+  o.jobs = 2;
+  const pks_study::StudyResult plain = pks_study::run_study(sc, o);
+  char dir[] = "/tmp/pks_trace_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  assert_int_equal(setenv("PKS_STUDY_TRACE_DIR", dir, 1), 0);
+  const pks_study::StudyResult traced = pks_study::run_study(sc, o);
+  assert_int_equal(unsetenv("PKS_STUDY_TRACE_DIR"), 0);
+  assert_true(same(plain, traced));
+  for (const auto& t : traced.trials) {
+    const std::string label = sc.controllers[static_cast<size_t>(t.controller)].label;
+    const std::string f = std::string(dir) + "/p" + std::to_string(t.participant) + "_t_" + label + "_a0.csv";
+    std::ifstream in(f);
+    assert_true(in.good());
+    std::string line;
+    int rows = -1;  // the header
+    bool header_ok = false;
+    while (std::getline(in, line)) {
+      if (rows < 0) header_ok = line.rfind("t,phase,q0,", 0) == 0 && line.find(",flags") != std::string::npos;
+      ++rows;
+    }
+    std::printf("%s: %d rows, %d cycles\n", f.c_str(), rows, t.cycles);
+    assert_true(header_ok);
+    assert_true(t.cycles > 0);
+    assert_int_equal(rows, t.cycles);  // one successful attempt: its cycles are the trial's
+    std::remove(f.c_str());
+  }
+  assert_int_equal(rmdir(dir), 0);
+}
+
 }  // namespace
 
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_deterministic)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_deterministic),
+                                     cmocka_unit_test(test_trace)};
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -117,6 +117,8 @@ class CoreController final : public TwistController {
     if (stats) {
       stats->search_units = out.search_units;
       stats->flags = out.flags;
+      stats->task_scale = out.task_scale;
+      stats->manipulability = out.manipulability;
       stats->nullspace_scaled = (out.flags & PKS_FLAG_NULLSPACE_SCALED) != 0;
       stats->has_target = algorithm_ == PKS_ALGORITHM_PREDIKCS &&
                           (out.flags & (PKS_FLAG_NO_TARGET | PKS_FLAG_ZERO_TWIST | PKS_FLAG_STALE)) == 0;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -60,6 +61,21 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
                   q0);
   double last_target[7] = {0, 0, 0, 0, 0, 0, 0};
   bool have_target = false;
+  // PKS_STUDY_TRACE_DIR (docs/study.md, "Tracing a trial"): one CSV per attempt, a row per
+  // control cycle, for looking at what a controller did; it changes no result.
+  std::ofstream trace;
+  if (const char* dir = std::getenv("PKS_STUDY_TRACE_DIR")) {
+    const std::string f = std::string(dir) + "/p" + std::to_string(participant) + "_" +
+                          sc.tasks[task].name + "_" + spec.label + "_a" + std::to_string(attempt) + ".csv";
+    trace.open(f);
+    if (!trace) throw std::runtime_error("PKS_STUDY_TRACE_DIR: cannot write " + f);
+    trace << "t,phase";
+    for (int j = 0; j < 7; ++j) trace << ",q" << j;
+    for (int j = 0; j < 7; ++j) trace << ",qdot" << j;
+    for (int j = 0; j < 7; ++j) trace << ",target" << j;
+    trace << ",task_scale,manipulability,flags\n";
+    trace.precision(6);
+  }
   AttemptResult res;
   const long max_ticks = static_cast<long>(std::ceil(
       (sc.portion_timeout_s * static_cast<double>(sc.tasks[task].portions.size()) + 1.0) * sc.plant_hz));
@@ -73,6 +89,13 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
     if (ev != ClosedLoop::Event::kControl) break;
     CycleStats st;
     loop.control(ctl.get(), &st);
+    if (trace) {
+      trace << loop.time() << ',' << loop.oper().phase_name();
+      for (int j = 0; j < 7; ++j) trace << ',' << loop.q()(j);
+      for (int j = 0; j < 7; ++j) trace << ',' << loop.qdot()(j);
+      for (int j = 0; j < 7; ++j) trace << ',' << st.target[j];
+      trace << ',' << st.task_scale << ',' << st.manipulability << ',' << st.flags << '\n';
+    }
     res.search_units += st.search_units;
     ++res.cycles;
     res.scaled_cycles += st.nullspace_scaled ? 1 : 0;

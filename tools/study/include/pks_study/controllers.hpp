@@ -36,6 +36,8 @@ struct CycleStats {
   bool nullspace_scaled = false;     // the nullspace term was shortened to fit the limits
   bool has_target = false;           // PrediKCS: a nullspace target q* is in use
   double target[7] = {0, 0, 0, 0, 0, 0, 0};
+  double task_scale = 1.0;           // share of the twist executed (core controllers)
+  double manipulability = 0.0;       // at q (core controllers; 0 for the others)
 };
 
 class TwistController {
