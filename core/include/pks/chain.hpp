@@ -72,14 +72,21 @@ class Chain {
     }
   }
 
-  // Number of bounded joints within `zone` of a limit (R3 of eq. 16).
-  int near_limit_count(const VecN<N>& q, double zone) const {
-    int n = 0;
+  // Number of bounded joints within `zone` of a limit (R3 of eq. 16), counted in T: a double, or
+  // a lanes::V with q stored [joint][lane] (the rollout and PrediKCT lanes), one definition.
+  // q: N entries of T kept as doubles (lanes::at). Exact: the counts are small integers.
+  template <class T>
+  T near_limit_count(const double* q, double zone) const {
+    T n = T{};
     for (int j = 0; j < N; ++j) {  // bound: N joints
       if (!bounded(j)) continue;
-      if (upper_[j] - q(j) < zone || q(j) - lower_[j] < zone) ++n;
+      const T qj = lanes::at<T>(q, j);
+      n = n + lanes::select(((upper_[j] - qj) < zone) | ((qj - lower_[j]) < zone), T{} + 1.0, T{});
     }
     return n;
+  }
+  int near_limit_count(const VecN<N>& q, double zone) const {
+    return static_cast<int>(near_limit_count<double>(q.data(), zone));
   }
 
   // q* - q with continuous joints wrapped (the z of eq. 9 before the gain).
@@ -98,19 +105,38 @@ class Chain {
   JointType types_[N] = {};
 };
 
+// The reward of eqs. 14-17 from its terms: w1 * (|dp|^2 + theta^2) + w2 * m + w3 * (joints near
+// a limit). T a double or a lanes::V: the one sum of PrediKCS's scalar rollouts and lanes and of
+// PrediKCT's (which add their acceleration term after it).
+template <class T>
+inline T reward_terms(const RewardWeights& w, T sq_distance, T m, T near_limits) {
+  return w.distance * sq_distance + w.manipulability * m + w.joint_limit * near_limits;
+}
+
 // The reward of eqs. 14-17 for one transition (s_i, qdot_i, u_i) -> s_{i+1}:
 //   w1 * (|dp|^2 + theta^2)(pose reached, pose_i moved by u_i over dt) + w2 * m(q_{i+1})
 //   + w3 * #(bounded joints within the zone of a limit at q_{i+1}) [+ w_acc |qdot - v_prev|^2].
 // R2 and R3 are taken at the plant's next state, which the next rollout step evaluates anyway;
 // see docs/algorithms.md ("Deviations") for why this equals the paper's q_t + dt qdot except at
-// clamped limits.
+// clamped limits. T a double or a lanes::V (the rollout lanes, RolloutLanes::reward), one
+// definition: from the pose (p, R) before the step, the command u, the pose (p_next, R_next)
+// and manipulability m_next reached, and q_next (N entries of T kept as doubles, lanes::at).
+template <class T, int N>
+inline T transition_reward(const Chain<N>& chain, const RewardWeights& w, const T* p, const T* R,
+                           const T* u, double dt, const T* p_next, const T* R_next, T m_next,
+                           const double* q_next) {
+  T ip[3], iR[9];
+  apply_twist<T>(p, R, u, dt, ip, iR);
+  return reward_terms<T>(w, pose_sq_distance<T>(p_next, R_next, ip, iR), m_next,
+                         chain.template near_limit_count<T>(q_next, w.limit_zone));
+}
 template <int N>
 double transition_reward(const Chain<N>& chain, const RewardWeights& w, const Pose& from,
                          const Vec6& u, double dt, const ChainEval<N>& next,
                          const VecN<N>& q_next) {
-  const Pose ideal = apply_twist(from, u, dt);
-  return w.distance * pose_sq_distance(next.pose, ideal) + w.manipulability * next.m +
-         w.joint_limit * static_cast<double>(chain.near_limit_count(q_next, w.limit_zone));
+  return transition_reward<double, N>(chain, w, from.p.data(), from.R.data(), u.data(), dt,
+                                      next.pose.p.data(), next.pose.R.data(), next.m,
+                                      q_next.data());
 }
 
 }  // namespace pks

@@ -90,6 +90,19 @@ inline bool mask_not(bool m) { return !m; }
 inline Mask mask_not(Mask m) { return ~m; }
 inline bool all_set(double) { return true; }  // a mask with every lane set, for T's mask type
 inline Mask all_set(V) { return Mask{} - 1; }
+// The functions below for one double: the scalar library's own (the lane templates compute
+// their operations per lane, so both instantiations of a kernel give the same bits).
+inline double vabs(double x) { return std::fabs(x); }
+inline double vsqrt(double x) { return std::sqrt(x); }
+inline double vatan2(double y, double x) { return math::atan2(y, x); }
+inline void vsincos(double x, double* s, double* c) { math::sincos(x, s, c); }
+// Entry i of an array of T kept as doubles: a double's array, or lanes stored [entry][lane]
+// (a V is kLanes consecutive doubles), so that a kernel reads the scalar code's and the lanes'
+// stored state (a factor, a Jacobian, a joint vector) through one expression.
+template <class T>
+inline T at(const double* p, int i) {
+  return load<T>(p + i * static_cast<int>(sizeof(T) / sizeof(double)));
+}
 template <class T>
 inline T vabs(T x) {  // fabs: clears the sign bit (exact)
   return reinterpret_cast<T>(reinterpret_cast<Mask>(x) & (Mask{} + 0x7fffffffffffffffLL));

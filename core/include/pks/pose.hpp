@@ -15,28 +15,37 @@ struct Pose {
   Mat3 R = Mat3::Identity();
 };
 
-// Rotation matrix of the rotation vector w (axis * angle), Rodrigues' formula. Cost: one
-// sqrt, one sin/cos pair, ~30 flops.
-inline Mat3 rotation_exp(const Vec3& w) {
-  const double th2 = w.squaredNorm();
-  Mat3 K;
-  K << 0.0, -w(2), w(1), w(2), 0.0, -w(0), -w(1), w(0), 0.0;
-  double a, b;  // sin(th)/th and (1 - cos(th))/th^2, by series near 0
-  if (th2 < 1e-12) {
-    a = 1.0 - th2 / 6.0;
-    b = 0.5 - th2 / 24.0;
-  } else {
-    const double th = std::sqrt(th2);
-    double sn, cs;
-    math::sincos(th, &sn, &cs);
-    a = sn / th;
-    b = (1.0 - cs) / th2;
+// Rotation matrix E of the rotation vector w (axis * angle), Rodrigues' formula, column-major:
+// I + a K + (b K) K with K = [w]x, a = sin(th)/th and b = (1 - cos(th))/th^2 (by series near 0).
+// The one definition for a double (rotation_exp(Vec3) below, Eigen's bits: b * (K * K) as Eigen
+// evaluates it, (b K) K, the sums of its fixed-size products by halves) and for lanes (the
+// rollout lanes' reward). Both sides of the series test are computed (a double's select is a
+// branch after them): the series side is rare and its discarded quotients harmless.
+// Cost: one sqrt, one sin/cos pair, ~50 flops.
+template <class T>
+inline void rotation_exp(const T* w, T* E) {
+  const T th2 = lanes::sum3(w[0] * w[0], w[1] * w[1], w[2] * w[2]);
+  const auto tiny = th2 < 1e-12;
+  const T th = lanes::vsqrt(th2);
+  T sn, cs;
+  lanes::vsincos(th, &sn, &cs);
+  const T a = lanes::select(tiny, 1.0 - th2 / 6.0, sn / th);
+  const T b = lanes::select(tiny, 0.5 - th2 / 24.0, (1.0 - cs) / th2);
+  const T K[9] = {T{}, w[2], -w[1], -w[2], T{}, w[0], w[1], -w[0], T{}};
+#pragma GCC unroll 3
+  for (int c = 0; c < 3; ++c) {  // bound: 3 columns
+#pragma GCC unroll 3
+    for (int r = 0; r < 3; ++r) {  // bound: 3 rows
+      const T kk = lanes::sum3((b * K[r]) * K[3 * c], (b * K[3 + r]) * K[3 * c + 1],
+                               (b * K[6 + r]) * K[3 * c + 2]);
+      E[3 * c + r] = ((r == c ? 1.0 : 0.0) + a * K[3 * c + r]) + kk;
+    }
   }
-  // b * (K * K) as Eigen evaluates it, (b K) K (ProductEvaluators.h rewrites "scalar * (A * B)"
-  // so): the same bits, the product written out.
-  const Mat3 bK = b * K;
-  const Mat3 bK2 = mat3_times(bK, K);
-  return Mat3::Identity() + a * K + bK2;
+}
+inline Mat3 rotation_exp(const Vec3& w) {
+  Mat3 E;
+  rotation_exp<double>(w.data(), E.data());
+  return E;
 }
 
 // Rotation vector of R (the inverse of rotation_exp), angle in [0, pi]. Accurate near 0 and
@@ -61,27 +70,66 @@ inline Vec3 rotation_log(const Mat3& R) {
 }
 
 // Geodesic angle between two rotations, in [0, pi], from the relative rotation's trace and
-// skew part (atan2 keeps its digits near 0 and near pi).
+// skew part (atan2 keeps its digits near 0 and near pi): M = A^T B. A and B column-major; T a
+// double (Eigen's bits: the sums of A.transpose() * B, s.norm() and trace() by halves) or a
+// lanes::V (the rollout and PrediKCT lanes' reward), one definition. Cost: 27 multiplies, one
+// sqrt, one atan2.
+template <class T>
+inline T rotation_angle(const T* A, const T* B) {
+  T M[9];
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r) {  // bound: 3
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {  // bound: 3
+      M[3 * c + r] = lanes::sum3(A[3 * r] * B[3 * c], A[3 * r + 1] * B[3 * c + 1],
+                                 A[3 * r + 2] * B[3 * c + 2]);
+    }
+  }
+  const T s0 = M[5] - M[7], s1 = M[6] - M[2], s2 = M[1] - M[3];
+  return lanes::vatan2(0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2)),
+                       0.5 * (lanes::sum3(M[0], M[4], M[8]) - 1.0));
+}
 inline double rotation_angle(const Mat3& A, const Mat3& B) {
-  const Mat3 M = A.transpose() * B;
-  const Vec3 s(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
-  return math::atan2(0.5 * s.norm(), 0.5 * (M.trace() - 1.0));
+  return rotation_angle<double>(A.data(), B.data());
 }
 
 // The pose reached by applying the twist u (root-frame vx vy vz wx wy wz) for dt seconds to
-// `from`: p + dt v, exp(dt w) R. This is the "ideal pose" of eq. 14 and of the Local Error.
+// the pose (p, R): p + dt v, exp(dt w) R, into (ip, iR). This is the "ideal pose" of eq. 14 and
+// of the Local Error. T a double or a lanes::V; R and iR column-major.
+template <class T>
+inline void apply_twist(const T* p, const T* R, const T* u, double dt, T* ip, T* iR) {
+  T w[3], E[9];
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {  // bound: 3
+    ip[i] = p[i] + dt * u[i];
+    w[i] = dt * u[3 + i];
+  }
+  rotation_exp<T>(w, E);
+#pragma GCC unroll 3
+  for (int c = 0; c < 3; ++c) {  // bound: 3 columns
+#pragma GCC unroll 3
+    for (int r = 0; r < 3; ++r) {  // bound: 3 rows (E R as mat3_times: Eigen's bits)
+      iR[3 * c + r] = lanes::sum3(E[r] * R[3 * c], E[3 + r] * R[3 * c + 1], E[6 + r] * R[3 * c + 2]);
+    }
+  }
+}
 inline Pose apply_twist(const Pose& from, const Vec6& u, double dt) {
   Pose out;
-  out.p = from.p + dt * u.template head<3>();
-  out.R = mat3_times(rotation_exp(dt * u.template tail<3>()), from.R);  // (Eigen's bits)
+  apply_twist<double>(from.p.data(), from.R.data(), u.data(), dt, out.p.data(), out.R.data());
   return out;
 }
 
 // The distance of eq. 14 and of the goal model (eq. 18): |dp|^2 + theta^2, the squared form the
-// authors' code uses in both places.
+// authors' code uses in both places. T a double or a lanes::V, one definition (the scalar
+// reward and goal model, the rollout and PrediKCT lanes); R column-major.
+template <class T>
+inline T pose_sq_distance(const T* pa, const T* Ra, const T* pb, const T* Rb) {
+  const T th = rotation_angle<T>(Ra, Rb);
+  const T dp0 = pa[0] - pb[0], dp1 = pa[1] - pb[1], dp2 = pa[2] - pb[2];
+  return lanes::sum3(dp0 * dp0, dp1 * dp1, dp2 * dp2) + th * th;
+}
 inline double pose_sq_distance(const Pose& a, const Vec3& b_p, const Mat3& b_R) {
-  const double th = rotation_angle(a.R, b_R);
-  return (a.p - b_p).squaredNorm() + th * th;
+  return pose_sq_distance<double>(a.p.data(), a.R.data(), b_p.data(), b_R.data());
 }
 inline double pose_sq_distance(const Pose& a, const Pose& b) { return pose_sq_distance(a, b.p, b.R); }
 

@@ -376,8 +376,8 @@ class PrediKCT {
       }
       // reward(): transition_reward's terms in its order, then the acceleration term.
       const RewardWeights& w = p_.tree_reward;
-      const V r = w.distance * Ops::pose_sq_distance(pn, Rn, ip, iR) + w.manipulability * m +
-                  w.joint_limit * Ops::near_limit_count(*chain_, L.q, w.limit_zone);
+      const V r = reward_terms<V>(w, pose_sq_distance<V>(pn, Rn, ip, iR), m,
+                                  chain_->template near_limit_count<V>(&L.q[0][0], w.limit_zone));
       V sq[N];
       for (int j = 0; j < N; ++j) {  // bound: N joints
         const V dv = qdot[j] - lanes::load(L.v0[j]);
@@ -597,9 +597,9 @@ class PrediKCT {
   [[gnu::noinline]] double reward(const State& s, const Vec& qdot, const Vec& q_next,
                                   const Pose& pose_next, double m_next) const {
     const RewardWeights& w = p_.tree_reward;
-    const double r =
-        w.distance * pose_sq_distance(pose_next, ideal_) + w.manipulability * m_next +
-        w.joint_limit * static_cast<double>(chain_->near_limit_count(q_next, w.limit_zone));
+    const double r = reward_terms<double>(
+        w, pose_sq_distance(pose_next, ideal_), m_next,
+        chain_->template near_limit_count<double>(q_next.data(), w.limit_zone));
     return r + w.acceleration * (qdot - s.v).squaredNorm();
   }
 

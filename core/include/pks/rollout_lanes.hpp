@@ -140,36 +140,6 @@ struct LaneOps {
       for (int i = 0; i < n; ++i) out[(f + i) * stride] = xs[i];  // bound: kLanes
     }
   }
-
-  // pose_sq_distance(a, b) for poses given as position and column-major rotation lanes:
-  // rotation_angle(a.R, b.R) and the position gap.
-  static V pose_sq_distance(const V* pa, const V* Ra, const V* pb, const V* Rb) {
-    V Mr[9];
-    for (int r = 0; r < 3; ++r) {  // bound: 3
-      for (int c = 0; c < 3; ++c) {  // bound: 3
-        Mr[3 * c + r] = lanes::sum3(Ra[3 * r] * Rb[3 * c], Ra[3 * r + 1] * Rb[3 * c + 1],
-                                    Ra[3 * r + 2] * Rb[3 * c + 2]);
-      }
-    }
-    const V s0 = Mr[5] - Mr[7], s1 = Mr[6] - Mr[2], s2 = Mr[1] - Mr[3];
-    const V ang = lanes::vatan2(0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2)),
-                                0.5 * (lanes::sum3(Mr[0], Mr[4], Mr[8]) - 1.0));
-    const V dp0 = pa[0] - pb[0], dp1 = pa[1] - pb[1], dp2 = pa[2] - pb[2];
-    return lanes::sum3(dp0 * dp0, dp1 * dp1, dp2 * dp2) + ang * ang;
-  }
-
-  // Chain::near_limit_count at q (lanes), as a double.
-  static V near_limit_count(const Chain<N>& chain, const double (*q)[W], double zone) {
-    const V zero = lanes::splat(0.0);
-    V count = zero;
-    for (int j = 0; j < N; ++j) {  // bound: N joints
-      if (!chain.bounded(j)) continue;
-      const V qj = lanes::load(q[j]);
-      const Mask near = ((chain.upper()[j] - qj) < zone) | ((qj - chain.lower()[j]) < zone);
-      count = count + lanes::select(near, lanes::splat(1.0), zero);
-    }
-    return count;
-  }
 };
 
 template <int N, int MaxSteps>
@@ -397,45 +367,14 @@ class RolloutLanes {
     store_factor(L, d, inv_d);
   }
 
-  // transition_reward: from the pose before the step (cp, cR), the command u, and the new state.
+  // transition_reward (the one definition, pks/chain.hpp): from the pose before the step (cp,
+  // cR), the command u, and the new state.
   V reward(const Setup& S, const V* cp, const V* cR, const V* u) const {
-    // ideal = apply_twist(current pose, u, dt).
-    V w[3], ip[3];
-    for (int i = 0; i < 3; ++i) {  // bound: 3
-      ip[i] = cp[i] + S.dt * u[i];
-      w[i] = S.dt * u[3 + i];
-    }
-    const V th2 = lanes::sum3(w[0] * w[0], w[1] * w[1], w[2] * w[2]);
-    const Mask tiny = th2 < 1e-12;
-    const V th = lanes::vsqrt(th2);
-    V sn, cs;
-    lanes::vsincos(th, &sn, &cs);
-    const V a = lanes::select(tiny, 1.0 - th2 / 6.0, sn / th);
-    const V b = lanes::select(tiny, 0.5 - th2 / 24.0, (1.0 - cs) / th2);
-    const V zero = lanes::splat(0.0);
-    // K = [w]x, column-major.
-    const V K[9] = {zero, w[2], -w[1], -w[2], zero, w[0], w[1], -w[0], zero};
-    V E[9];
-    for (int r = 0; r < 3; ++r) {  // bound: 3
-      for (int c = 0; c < 3; ++c) {  // bound: 3
-        const V kk = lanes::sum3((b * K[r]) * K[3 * c], (b * K[3 + r]) * K[3 * c + 1],
-                                 (b * K[6 + r]) * K[3 * c + 2]);
-        E[3 * c + r] = ((r == c ? 1.0 : 0.0) + a * K[3 * c + r]) + kk;
-      }
-    }
-    V iR[9];
-    for (int r = 0; r < 3; ++r) {  // bound: 3
-      for (int c = 0; c < 3; ++c) {  // bound: 3
-        iR[3 * c + r] = lanes::sum3(E[r] * cR[3 * c], E[3 + r] * cR[3 * c + 1],
-                                    E[6 + r] * cR[3 * c + 2]);
-      }
-    }
     V pn[3], nR[9];
     for (int i = 0; i < 3; ++i) pn[i] = ld(pos_[i]);  // bound: 3
     for (int i = 0; i < 9; ++i) nR[i] = ld(R_[i]);    // bound: 9
-    const V psd = Ops::pose_sq_distance(pn, nR, ip, iR);
-    const V count = Ops::near_limit_count(*S.chain, q_, S.reward.limit_zone);
-    return S.reward.distance * psd + S.reward.manipulability * ld(m_) + S.reward.joint_limit * count;
+    return transition_reward<V, N>(*S.chain, S.reward, cp, cR, u, S.dt, pn, nR, ld(m_),
+                                   &q_[0][0]);
   }
 
   // Lane state, [entry][lane]. Public like the outputs above only because the C ABI needs the
