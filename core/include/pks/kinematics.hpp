@@ -126,6 +126,29 @@ inline auto ldl6(const T (&A)[6][6], T (&L)[6][6], T (&d)[6], T (&inv_d)[6]) {
   return ok;
 }
 
+// (L D L^T)^-1 b by forward and back substitution with ldl6's factor (L's strictly lower part,
+// entry (r, k) at 6 r + k, and inv_d), read as doubles through lanes::at: a double's arrays
+// (PseudoInverse, PrediKCT's states) or lanes stored [entry][lane] (the rollout lanes). The one
+// definition for a double and for lanes. Cost 6^2 flops.
+template <class T>
+inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
+  T y[6];
+#pragma GCC unroll 6
+  for (int r = 0; r < 6; ++r) {  // bound: 6
+    T acc = b[r];
+#pragma GCC unroll 6
+    for (int k = 0; k < r; ++k) acc -= lanes::at<T>(L, 6 * r + k) * y[k];  // bound: r
+    y[r] = acc;
+  }
+#pragma GCC unroll 6
+  for (int r = 5; r >= 0; --r) {  // bound: 6
+    T acc = y[r] * lanes::at<T>(inv_d, r);
+#pragma GCC unroll 6
+    for (int k = r + 1; k < 6; ++k) acc -= lanes::at<T>(L, 6 * k + r) * x[k];  // bound: 5 - r
+    x[r] = acc;
+  }
+}
+
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
 // A = J J^T + lambda^2 I (as L D L^T, lower triangle only), without forming J^+ unless asked:
 //   solve(u)           = J^T A^-1 u                      (eq. 1, or damped least squares)
@@ -187,24 +210,10 @@ class PseudoInverse {
   }
   const Jacobian<N>& jacobian() const { return J_; }
 
-  // (J J^T + lambda^2 I)^-1 b by forward and back substitution. Cost 6^2 flops.
+  // (J J^T + lambda^2 I)^-1 b by forward and back substitution (ldl6_solve). Cost 6^2 flops.
   Vec6 solve6(const Vec6& b) const {
-    double y[6];
-#pragma GCC unroll 6
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      double acc = b(r);
-#pragma GCC unroll 6
-      for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
-      y[r] = acc;
-    }
     Vec6 x;
-#pragma GCC unroll 6
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      double acc = y[r] * inv_d_[r];
-#pragma GCC unroll 6
-      for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x(k);  // bound: 5 - r
-      x(r) = acc;
-    }
+    ldl6_solve<double>(&L_[0][0], inv_d_, b.data(), x.data());
     return x;
   }
 

@@ -440,20 +440,10 @@ class PrediKCT {
     }
   }
 
-  // (J J^T + lambda^2 I)^-1 b with state s's factor: PseudoInverse::solve6's operations.
+  // (J J^T + lambda^2 I)^-1 b with state s's factor (ldl6_solve, PseudoInverse::solve6's).
   Vec6 solve6(const State& s, const Vec6& b) const {
-    double y[6];
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      double acc = b(r);
-      for (int k = 0; k < r; ++k) acc -= s.L[r][k] * y[k];  // bound: r
-      y[r] = acc;
-    }
     Vec6 x;
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      double acc = y[r] * s.inv_d[r];
-      for (int k = r + 1; k < 6; ++k) acc -= s.L[k][r] * x(k);  // bound: 5 - r
-      x(r) = acc;
-    }
+    ldl6_solve<double>(&s.L[0][0], s.inv_d, b.data(), x.data());
     return x;
   }
 

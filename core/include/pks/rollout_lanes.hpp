@@ -255,20 +255,8 @@ class RolloutLanes {
     }
   }
 
-  // PseudoInverse::solve6.
-  void solve6(const V* b, V* x) const {
-    V y[6];
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      V acc = b[r];
-      for (int k = 0; k < r; ++k) acc -= ld(L_[r][k]) * y[k];  // bound: r
-      y[r] = acc;
-    }
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      V acc = y[r] * ld(inv_d_[r]);
-      for (int k = r + 1; k < 6; ++k) acc -= ld(L_[k][r]) * x[k];  // bound: 5 - r
-      x[r] = acc;
-    }
-  }
+  // PseudoInverse::solve6 (the one definition, ldl6_solve in pks/kinematics.hpp).
+  void solve6(const V* b, V* x) const { ldl6_solve<V>(&L_[0][0][0], &inv_d_[0][0], b, x); }
 
   // OperatorModel::sample_command, goal model: twist_toward the lane's goal, noise, rescale.
   void command(const Setup& S, int s, V* u) const {
