@@ -27,26 +27,10 @@ template <int N> using JacobianPinv = Eigen::Matrix<double, N, 6>;
 
 // J x and J^T y for a 6xN Jacobian (and the 3x3 product), in the order of Eigen's own fixed-size products in this
 // library's builds (EIGEN_DONT_VECTORIZE everywhere: Eigen sums each coefficient's products by
-// halves, redux_novec_unroller), so the same bits as `J * x` and `J.transpose() * y`
+// halves, redux_novec_unroller: lanes::Halves), so the same bits as `J * x` and `J.transpose() * y`
 // (test_core_math checks it for N = 6, 7, 8). Written out so that the compiler inlines them
 // with the operand in registers: on a Cortex-M7 Eigen's J^T y called its coefficient out of
 // line, 7 calls a product. Cost 6 N multiplies and 6 (N - 1) adds each.
-namespace kin_detail {
-
-// a[Start] + ... + a[Start + Length - 1], by halves as Eigen's redux_novec_unroller.
-template <int Start, int Length>
-struct HalvesSum {
-  static inline double run(const double* a) {
-    return HalvesSum<Start, Length / 2>::run(a) +
-           HalvesSum<Start + Length / 2, Length - Length / 2>::run(a);
-  }
-};
-template <int Start>
-struct HalvesSum<Start, 1> {
-  static inline double run(const double* a) { return a[Start]; }
-};
-
-}  // namespace kin_detail
 
 // A B for 3x3 matrices, Eigen's bits as above (`A * B`); Eigen evaluated an assigned 3x3
 // product coefficient by coefficient out of line on the target. Cost 27 multiplies, 18 adds.
@@ -57,37 +41,47 @@ inline Mat3 mat3_times(const Mat3& A, const Mat3& B) {
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) {  // bound: 3 rows
       const double t[3] = {A(r, 0) * B(0, c), A(r, 1) * B(1, c), A(r, 2) * B(2, c)};
-      C(r, c) = kin_detail::HalvesSum<0, 3>::run(t);
+      C(r, c) = lanes::Halves<0, 3>::of(t);
     }
   }
   return C;
 }
 
-template <int N>
-inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {
-  const double* j = J.data();
-  Vec6 r;
+// The same products for T a double or a lanes::V, J read as doubles through lanes::at (J(i, k)
+// is entry 6 k + i: a Jacobian's data, or lanes stored [entry][lane]): the one definition of
+// the scalar functions below and of the rollout lanes' eq. 10.
+template <int N, class T>
+inline void jacobian_times(const double* J, const T* x, T* r) {
 #pragma GCC unroll 6
   for (int row = 0; row < 6; ++row) {  // bound: 6 rows
-    double t[N];
+    T t[N];
 #pragma GCC unroll 16
-    for (int k = 0; k < N; ++k) t[k] = j[6 * k + row] * x(k);  // bound: N
-    r(row) = kin_detail::HalvesSum<0, N>::run(t);
+    for (int k = 0; k < N; ++k) t[k] = lanes::at<T>(J, 6 * k + row) * x[k];  // bound: N
+    r[row] = lanes::Halves<0, N>::of(t);
   }
+}
+template <int N, class T>
+inline void jacobian_transpose_times(const double* J, const T* y, T* r) {
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {  // bound: N columns
+    T t[6];
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) t[k] = lanes::at<T>(J, 6 * i + k) * y[k];  // bound: 6
+    r[i] = lanes::Halves<0, 6>::of(t);
+  }
+}
+
+template <int N>
+inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {
+  Vec6 r;
+  jacobian_times<N, double>(J.data(), x.data(), r.data());
   return r;
 }
 
 template <int N>
 inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
-  const double* j = J.data();
   VecN<N> r;
-#pragma GCC unroll 16
-  for (int i = 0; i < N; ++i) {  // bound: N columns
-    double t[6];
-#pragma GCC unroll 6
-    for (int k = 0; k < 6; ++k) t[k] = j[6 * i + k] * y(k);  // bound: 6
-    r(i) = kin_detail::HalvesSum<0, 6>::run(t);
-  }
+  jacobian_transpose_times<N, double>(J.data(), y.data(), r.data());
   return r;
 }
 
@@ -147,6 +141,23 @@ inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
     for (int k = r + 1; k < 6; ++k) acc -= lanes::at<T>(L, 6 * k + r) * x[k];  // bound: 5 - r
     x[r] = acc;
   }
+}
+
+// Eq. 10's J^+ u + (I - J^+ J) z as z + J^T A^-1 (u - J z), one solve instead of two (the same
+// algebra, damped or not), with ldl6's factor of A = J J^T + lambda^2 I (as ldl6_solve) and J
+// (as jacobian_times): T a double (PseudoInverse::solve_with_nullspace, PrediKCT's move) or a
+// lanes::V (the rollout lanes), one definition. Cost 2*6*N + 6^2.
+template <int N, class T>
+inline void ldl6_solve_with_nullspace(const double* J, const double* L, const double* inv_d,
+                                      const T* u, const T* z, T* qdot) {
+  T r[6], x[6], t[N];
+  jacobian_times<N, T>(J, z, r);
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) r[i] = u[i] - r[i];  // bound: 6
+  ldl6_solve<T>(L, inv_d, r, x);
+  jacobian_transpose_times<N, T>(J, x, t);
+#pragma GCC unroll 16
+  for (int k = 0; k < N; ++k) qdot[k] = z[k] + t[k];  // bound: N
 }
 
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
@@ -251,8 +262,10 @@ class PseudoInverse {
   // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
   // same algebra, damped or not). Cost 2*6*N + 6^2.
   VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {
-    const Vec6 r = u - jacobian_times<N>(J_, z);
-    return z + jacobian_transpose_times<N>(J_, solve6(r));
+    VecN<N> qdot;
+    ldl6_solve_with_nullspace<N, double>(J_.data(), &L_[0][0], inv_d_, u.data(), z.data(),
+                                         qdot.data());
+    return qdot;
   }
 
   // The explicit N x 6 right inverse, one column per unit right-hand side. Cost 6 * (6^2 + 6*N).

@@ -440,20 +440,12 @@ class PrediKCT {
     }
   }
 
-  // (J J^T + lambda^2 I)^-1 b with state s's factor (ldl6_solve, PseudoInverse::solve6's).
-  Vec6 solve6(const State& s, const Vec6& b) const {
-    Vec6 x;
-    ldl6_solve<double>(&s.L[0][0], s.inv_d, b.data(), x.data());
-    return x;
-  }
-
-  // eq. 2 as PseudoInverse::solve_with_nullspace computes it, z + J^T A^-1 (u - J z), and one
-  // plant step from s into (q, v).
+  // eq. 2 as PseudoInverse::solve_with_nullspace computes it, z + J^T A^-1 (u - J z) (the one
+  // definition, ldl6_solve_with_nullspace), and one plant step from s into (q, v).
   [[gnu::noinline]] void move(const McNode& node, const State& s, const Vec& z, Vec* q, Vec* v,
                               Vec* qdot) const {
-    const Vec6 r = node.u - s.J * z;
-    const Vec6 y = solve6(s, r);
-    *qdot = z + s.J.transpose() * y;  // eq. 2
+    ldl6_solve_with_nullspace<N, double>(s.J.data(), &s.L[0][0], s.inv_d, node.u.data(), z.data(),
+                                         qdot->data());  // eq. 2
     *q = s.q;
     *v = s.v;
     plant_step_closed<N>(plant_, *qdot, layer_dt_, q, v);

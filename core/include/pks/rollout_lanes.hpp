@@ -255,9 +255,6 @@ class RolloutLanes {
     }
   }
 
-  // PseudoInverse::solve6 (the one definition, ldl6_solve in pks/kinematics.hpp).
-  void solve6(const V* b, V* x) const { ldl6_solve<V>(&L_[0][0][0], &inv_d_[0][0], b, x); }
-
   // OperatorModel::sample_command, goal model: twist_toward the lane's goal, noise, rescale.
   void command(const Setup& S, int s, V* u) const {
     V fR[9], M[9];
@@ -304,7 +301,8 @@ class RolloutLanes {
     for (int i = 0; i < 6; ++i) u[i] = lanes::select(pos, u[i] * scale, u[i]);  // bound: 6
   }
 
-  // z = alpha * difference(target, q) (eq. 9), then solve_with_nullspace(u, z) (eq. 10).
+  // z = alpha * difference(target, q) (eq. 9), then solve_with_nullspace(u, z) (eq. 10: the one
+  // definition, ldl6_solve_with_nullspace in pks/kinematics.hpp).
   void joint_command(const Setup& S, const V* u, V* qdot) const {
     const JointType* types = S.chain->types();
     V z[N];
@@ -313,19 +311,7 @@ class RolloutLanes {
       if (types[j] == JointType::kContinuous) dj = lanes::wrap_angle(dj);
       z[j] = S.alpha * dj;
     }
-    V r[6];
-    for (int i = 0; i < 6; ++i) {  // bound: 6 rows
-      V t[N];
-      for (int k = 0; k < N; ++k) t[k] = ld(J_[6 * k + i]) * z[k];  // bound: N
-      r[i] = u[i] - lanes::Halves<0, N>::of(t);
-    }
-    V x[6];
-    solve6(r, x);
-    for (int k = 0; k < N; ++k) {  // bound: N joints
-      V t[6];
-      for (int i = 0; i < 6; ++i) t[i] = ld(J_[6 * k + i]) * x[i];  // bound: 6
-      qdot[k] = z[k] + lanes::Halves<0, 6>::of(t);
-    }
+    ldl6_solve_with_nullspace<N, V>(&J_[0][0], &L_[0][0][0], &inv_d_[0][0], u, z, qdot);
   }
 
   // Chain::evaluate at the new state.
