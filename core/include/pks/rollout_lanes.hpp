@@ -11,6 +11,10 @@
 //   plant_step_closed                              -> plant()
 //   Chain::evaluate (fk_jacobian, factor, damping) -> evaluate()
 //   transition_reward                              -> reward()
+// Some of these are the scalar code's own templates instantiated on V (docs/design.md, "One
+// definition for a double and for lanes"): the LDL^T and its substitution, eq. 10
+// (ldl6_solve_with_nullspace), the damping rule, the angle reduction and the whole reward
+// (transition_reward<T>); the rest is written here a second time, operation for operation.
 // Eigen's fixed-size products and norms sum in halves (lanes::Halves); the hand-written loops
 // of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
 // be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
