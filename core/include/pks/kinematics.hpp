@@ -123,9 +123,13 @@ inline auto ldl6(const T (&A)[6][6], T (&L)[6][6], T (&d)[6], T (&inv_d)[6]) {
 // (L D L^T)^-1 b by forward and back substitution with ldl6's factor (L's strictly lower part,
 // entry (r, k) at 6 r + k, and inv_d), read as doubles through lanes::at: a double's arrays
 // (PseudoInverse, PrediKCT's states) or lanes stored [entry][lane] (the rollout lanes). The one
-// definition for a double and for lanes. Cost 6^2 flops.
+// definition for a double and for lanes. Cost 6^2 flops. Forced inline, as is
+// PseudoInverse::solve6, so that the scalar code keeps the shape it had when solve6 held these
+// loops itself: left to g++, the Cortex-M7 build called it out of line and missed the fast path
+// with SNS's goal (12,301 instructions of 12,000) and its stack goal, and one rollout at a time
+// on x86-64 searched ~5% slower.
 template <class T>
-inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
+[[gnu::always_inline]] inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
   T y[6];
 #pragma GCC unroll 6
   for (int r = 0; r < 6; ++r) {  // bound: 6
@@ -146,9 +150,10 @@ inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
 // Eq. 10's J^+ u + (I - J^+ J) z as z + J^T A^-1 (u - J z), one solve instead of two (the same
 // algebra, damped or not), with ldl6's factor of A = J J^T + lambda^2 I (as ldl6_solve) and J
 // (as jacobian_times): T a double (PseudoInverse::solve_with_nullspace, PrediKCT's move) or a
-// lanes::V (the rollout lanes), one definition. Cost 2*6*N + 6^2.
+// lanes::V (the rollout lanes), one definition. Cost 2*6*N + 6^2. Forced inline for the same
+// reason as ldl6_solve: the scalar solve_with_nullspace keeps its old body.
 template <int N, class T>
-inline void ldl6_solve_with_nullspace(const double* J, const double* L, const double* inv_d,
+[[gnu::always_inline]] inline void ldl6_solve_with_nullspace(const double* J, const double* L, const double* inv_d,
                                       const T* u, const T* z, T* qdot) {
   T r[6], x[6], t[N];
   jacobian_times<N, T>(J, z, r);
@@ -222,7 +227,7 @@ class PseudoInverse {
   const Jacobian<N>& jacobian() const { return J_; }
 
   // (J J^T + lambda^2 I)^-1 b by forward and back substitution (ldl6_solve). Cost 6^2 flops.
-  Vec6 solve6(const Vec6& b) const {
+  [[gnu::always_inline]] Vec6 solve6(const Vec6& b) const {
     Vec6 x;
     ldl6_solve<double>(&L_[0][0], inv_d_, b.data(), x.data());
     return x;

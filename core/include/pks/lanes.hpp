@@ -99,9 +99,16 @@ inline void vsincos(double x, double* s, double* c) { math::sincos(x, s, c); }
 // Entry i of an array of T kept as doubles: a double's array, or lanes stored [entry][lane]
 // (a V is kLanes consecutive doubles), so that a kernel reads the scalar code's and the lanes'
 // stored state (a factor, a Jacobian, a joint vector) through one expression.
+// A double is read as a double, not through load()'s memcpy: with the memcpy the Cortex-M7
+// build's fast path with SNS took ~1,650 more instructions and its flash ~5.7 KB more
+// (make embedded).
 template <class T>
 inline T at(const double* p, int i) {
-  return load<T>(p + i * static_cast<int>(sizeof(T) / sizeof(double)));
+  if constexpr (sizeof(T) == sizeof(double)) {
+    return p[i];
+  } else {
+    return load<T>(p + i * kLanes);
+  }
 }
 template <class T>
 inline T vabs(T x) {  // fabs: clears the sign bit (exact)
