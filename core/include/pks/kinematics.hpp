@@ -27,26 +27,10 @@ template <int N> using JacobianPinv = Eigen::Matrix<double, N, 6>;
 
 // J x and J^T y for a 6xN Jacobian (and the 3x3 product), in the order of Eigen's own fixed-size products in this
 // library's builds (EIGEN_DONT_VECTORIZE everywhere: Eigen sums each coefficient's products by
-// halves, redux_novec_unroller), so the same bits as `J * x` and `J.transpose() * y`
+// halves, redux_novec_unroller: lanes::Halves), so the same bits as `J * x` and `J.transpose() * y`
 // (test_core_math checks it for N = 6, 7, 8). Written out so that the compiler inlines them
 // with the operand in registers: on a Cortex-M7 Eigen's J^T y called its coefficient out of
 // line, 7 calls a product. Cost 6 N multiplies and 6 (N - 1) adds each.
-namespace kin_detail {
-
-// a[Start] + ... + a[Start + Length - 1], by halves as Eigen's redux_novec_unroller.
-template <int Start, int Length>
-struct HalvesSum {
-  static inline double run(const double* a) {
-    return HalvesSum<Start, Length / 2>::run(a) +
-           HalvesSum<Start + Length / 2, Length - Length / 2>::run(a);
-  }
-};
-template <int Start>
-struct HalvesSum<Start, 1> {
-  static inline double run(const double* a) { return a[Start]; }
-};
-
-}  // namespace kin_detail
 
 // A B for 3x3 matrices, Eigen's bits as above (`A * B`); Eigen evaluated an assigned 3x3
 // product coefficient by coefficient out of line on the target. Cost 27 multiplies, 18 adds.
@@ -57,37 +41,47 @@ inline Mat3 mat3_times(const Mat3& A, const Mat3& B) {
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) {  // bound: 3 rows
       const double t[3] = {A(r, 0) * B(0, c), A(r, 1) * B(1, c), A(r, 2) * B(2, c)};
-      C(r, c) = kin_detail::HalvesSum<0, 3>::run(t);
+      C(r, c) = lanes::Halves<0, 3>::of(t);
     }
   }
   return C;
 }
 
-template <int N>
-inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {
-  const double* j = J.data();
-  Vec6 r;
+// The same products for T a double or a lanes::V, J read as doubles through lanes::at (J(i, k)
+// is entry 6 k + i: a Jacobian's data, or lanes stored [entry][lane]): the one definition of
+// the scalar functions below and of the rollout lanes' eq. 10.
+template <int N, class T>
+inline void jacobian_times(const double* J, const T* x, T* r) {
 #pragma GCC unroll 6
   for (int row = 0; row < 6; ++row) {  // bound: 6 rows
-    double t[N];
+    T t[N];
 #pragma GCC unroll 16
-    for (int k = 0; k < N; ++k) t[k] = j[6 * k + row] * x(k);  // bound: N
-    r(row) = kin_detail::HalvesSum<0, N>::run(t);
+    for (int k = 0; k < N; ++k) t[k] = lanes::at<T>(J, 6 * k + row) * x[k];  // bound: N
+    r[row] = lanes::Halves<0, N>::of(t);
   }
+}
+template <int N, class T>
+inline void jacobian_transpose_times(const double* J, const T* y, T* r) {
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {  // bound: N columns
+    T t[6];
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) t[k] = lanes::at<T>(J, 6 * i + k) * y[k];  // bound: 6
+    r[i] = lanes::Halves<0, 6>::of(t);
+  }
+}
+
+template <int N>
+inline Vec6 jacobian_times(const Jacobian<N>& J, const VecN<N>& x) {
+  Vec6 r;
+  jacobian_times<N, double>(J.data(), x.data(), r.data());
   return r;
 }
 
 template <int N>
 inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
-  const double* j = J.data();
   VecN<N> r;
-#pragma GCC unroll 16
-  for (int i = 0; i < N; ++i) {  // bound: N columns
-    double t[6];
-#pragma GCC unroll 6
-    for (int k = 0; k < 6; ++k) t[k] = j[6 * i + k] * y(k);  // bound: 6
-    r(i) = kin_detail::HalvesSum<0, 6>::run(t);
-  }
+  jacobian_transpose_times<N, double>(J.data(), y.data(), r.data());
   return r;
 }
 
@@ -124,6 +118,51 @@ inline auto ldl6(const T (&A)[6][6], T (&L)[6][6], T (&d)[6], T (&inv_d)[6]) {
     }
   }
   return ok;
+}
+
+// (L D L^T)^-1 b by forward and back substitution with ldl6's factor (L's strictly lower part,
+// entry (r, k) at 6 r + k, and inv_d), read as doubles through lanes::at: a double's arrays
+// (PseudoInverse, PrediKCT's states) or lanes stored [entry][lane] (the rollout lanes). The one
+// definition for a double and for lanes. Cost 6^2 flops. Forced inline, as is
+// PseudoInverse::solve6, so that the scalar code keeps the shape it had when solve6 held these
+// loops itself: left to g++, the Cortex-M7 build called it out of line and missed the fast path
+// with SNS's goal (12,301 instructions of 12,000) and its stack goal, and one rollout at a time
+// on x86-64 searched ~5% slower.
+template <class T>
+[[gnu::always_inline]] inline void ldl6_solve(const double* L, const double* inv_d, const T* b, T* x) {
+  T y[6];
+#pragma GCC unroll 6
+  for (int r = 0; r < 6; ++r) {  // bound: 6
+    T acc = b[r];
+#pragma GCC unroll 6
+    for (int k = 0; k < r; ++k) acc -= lanes::at<T>(L, 6 * r + k) * y[k];  // bound: r
+    y[r] = acc;
+  }
+#pragma GCC unroll 6
+  for (int r = 5; r >= 0; --r) {  // bound: 6
+    T acc = y[r] * lanes::at<T>(inv_d, r);
+#pragma GCC unroll 6
+    for (int k = r + 1; k < 6; ++k) acc -= lanes::at<T>(L, 6 * k + r) * x[k];  // bound: 5 - r
+    x[r] = acc;
+  }
+}
+
+// Eq. 10's J^+ u + (I - J^+ J) z as z + J^T A^-1 (u - J z), one solve instead of two (the same
+// algebra, damped or not), with ldl6's factor of A = J J^T + lambda^2 I (as ldl6_solve) and J
+// (as jacobian_times): T a double (PseudoInverse::solve_with_nullspace, PrediKCT's move) or a
+// lanes::V (the rollout lanes), one definition. Cost 2*6*N + 6^2. Forced inline for the same
+// reason as ldl6_solve: the scalar solve_with_nullspace keeps its old body.
+template <int N, class T>
+[[gnu::always_inline]] inline void ldl6_solve_with_nullspace(const double* J, const double* L, const double* inv_d,
+                                      const T* u, const T* z, T* qdot) {
+  T r[6], x[6], t[N];
+  jacobian_times<N, T>(J, z, r);
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) r[i] = u[i] - r[i];  // bound: 6
+  ldl6_solve<T>(L, inv_d, r, x);
+  jacobian_transpose_times<N, T>(J, x, t);
+#pragma GCC unroll 16
+  for (int k = 0; k < N; ++k) qdot[k] = z[k] + t[k];  // bound: N
 }
 
 // The minimum-norm right inverse of a 6xN Jacobian through a 6x6 Cholesky factorization of
@@ -187,24 +226,10 @@ class PseudoInverse {
   }
   const Jacobian<N>& jacobian() const { return J_; }
 
-  // (J J^T + lambda^2 I)^-1 b by forward and back substitution. Cost 6^2 flops.
-  Vec6 solve6(const Vec6& b) const {
-    double y[6];
-#pragma GCC unroll 6
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      double acc = b(r);
-#pragma GCC unroll 6
-      for (int k = 0; k < r; ++k) acc -= L_[r][k] * y[k];  // bound: r
-      y[r] = acc;
-    }
+  // (J J^T + lambda^2 I)^-1 b by forward and back substitution (ldl6_solve). Cost 6^2 flops.
+  [[gnu::always_inline]] Vec6 solve6(const Vec6& b) const {
     Vec6 x;
-#pragma GCC unroll 6
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      double acc = y[r] * inv_d_[r];
-#pragma GCC unroll 6
-      for (int k = r + 1; k < 6; ++k) acc -= L_[k][r] * x(k);  // bound: 5 - r
-      x(r) = acc;
-    }
+    ldl6_solve<double>(&L_[0][0], inv_d_, b.data(), x.data());
     return x;
   }
 
@@ -242,8 +267,10 @@ class PseudoInverse {
   // z + J^T A^-1 (u - J z): eq. 10's J^+ u + (I - J^+ J) z with one solve instead of two (the
   // same algebra, damped or not). Cost 2*6*N + 6^2.
   VecN<N> solve_with_nullspace(const Vec6& u, const VecN<N>& z) const {
-    const Vec6 r = u - jacobian_times<N>(J_, z);
-    return z + jacobian_transpose_times<N>(J_, solve6(r));
+    VecN<N> qdot;
+    ldl6_solve_with_nullspace<N, double>(J_.data(), &L_[0][0], inv_d_, u.data(), z.data(),
+                                         qdot.data());
+    return qdot;
   }
 
   // The explicit N x 6 right inverse, one column per unit right-hand side. Cost 6 * (6^2 + 6*N).

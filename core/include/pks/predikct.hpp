@@ -376,8 +376,8 @@ class PrediKCT {
       }
       // reward(): transition_reward's terms in its order, then the acceleration term.
       const RewardWeights& w = p_.tree_reward;
-      const V r = w.distance * Ops::pose_sq_distance(pn, Rn, ip, iR) + w.manipulability * m +
-                  w.joint_limit * Ops::near_limit_count(*chain_, L.q, w.limit_zone);
+      const V r = reward_terms<V>(w, pose_sq_distance<V>(pn, Rn, ip, iR), m,
+                                  chain_->template near_limit_count<V>(&L.q[0][0], w.limit_zone));
       V sq[N];
       for (int j = 0; j < N; ++j) {  // bound: N joints
         const V dv = qdot[j] - lanes::load(L.v0[j]);
@@ -440,30 +440,12 @@ class PrediKCT {
     }
   }
 
-  // (J J^T + lambda^2 I)^-1 b with state s's factor: PseudoInverse::solve6's operations.
-  Vec6 solve6(const State& s, const Vec6& b) const {
-    double y[6];
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      double acc = b(r);
-      for (int k = 0; k < r; ++k) acc -= s.L[r][k] * y[k];  // bound: r
-      y[r] = acc;
-    }
-    Vec6 x;
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      double acc = y[r] * s.inv_d[r];
-      for (int k = r + 1; k < 6; ++k) acc -= s.L[k][r] * x(k);  // bound: 5 - r
-      x(r) = acc;
-    }
-    return x;
-  }
-
-  // eq. 2 as PseudoInverse::solve_with_nullspace computes it, z + J^T A^-1 (u - J z), and one
-  // plant step from s into (q, v).
+  // eq. 2 as PseudoInverse::solve_with_nullspace computes it, z + J^T A^-1 (u - J z) (the one
+  // definition, ldl6_solve_with_nullspace), and one plant step from s into (q, v).
   [[gnu::noinline]] void move(const McNode& node, const State& s, const Vec& z, Vec* q, Vec* v,
                               Vec* qdot) const {
-    const Vec6 r = node.u - s.J * z;
-    const Vec6 y = solve6(s, r);
-    *qdot = z + s.J.transpose() * y;  // eq. 2
+    ldl6_solve_with_nullspace<N, double>(s.J.data(), &s.L[0][0], s.inv_d, node.u.data(), z.data(),
+                                         qdot->data());  // eq. 2
     *q = s.q;
     *v = s.v;
     plant_step_closed<N>(plant_, *qdot, layer_dt_, q, v);
@@ -597,9 +579,9 @@ class PrediKCT {
   [[gnu::noinline]] double reward(const State& s, const Vec& qdot, const Vec& q_next,
                                   const Pose& pose_next, double m_next) const {
     const RewardWeights& w = p_.tree_reward;
-    const double r =
-        w.distance * pose_sq_distance(pose_next, ideal_) + w.manipulability * m_next +
-        w.joint_limit * static_cast<double>(chain_->near_limit_count(q_next, w.limit_zone));
+    const double r = reward_terms<double>(
+        w, pose_sq_distance(pose_next, ideal_), m_next,
+        chain_->template near_limit_count<double>(q_next.data(), w.limit_zone));
     return r + w.acceleration * (qdot - s.v).squaredNorm();
   }
 
