@@ -733,7 +733,7 @@ def write_report(args, target, elf, M):
     w(f"  both print the same {M.nrec} records.")
     w("- Then the same two runs with the recommended preset, `PKS_PRESET_PREDIKCS` (on the mcu")
     w("  profile as it comes: Saturation in the Null Space in the fast path and in the rollouts,")
-    w("  damped least squares with lambda 0.03, the gamepad operator model, the nullspace pull's")
+    w("  damped least squares with lambda 0.05, the gamepad operator model, the nullspace pull's")
     w("  speed and change limits, commitment to a plan), tagged `b`/`s` in the output; they print")
     w(f"  the same {M.nrec_sns} records, and their calls are measured apart (`..., sns` below).")
     refused = [l.split("refused ")[1] for l in lines if l.startswith("R refused ")]

@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: MIT
 """The study's golden test (CTest test study_golden; `make study-golden` regenerates).
 
-Runs a short pks-study (scenarios/fetch-paper.scenario, 2 participants, seed 1: both tasks,
-every controller, 28 trials) and compares, per controller, a SHA-256 of its trials (every
-column of trials.csv but wall_s, in order; the column `trajectory` is a hash of the bits of
-every recorded sample) with the committed tests/study/golden/fetch-paper-2p.txt. Any change of
+Runs a short pks-study (scenarios/study-fetch-paper.scenario, 2 participants, seed 1: both
+tasks, every controller of `make study`'s fetch-paper run, the recommended preset included, 44
+trials) and compares, per controller, a SHA-256 of its trials (every column of trials.csv but
+wall_s, in order; the column `trajectory` is a hash of the bits of every recorded sample) with
+the committed tests/study/golden/study-fetch-paper-2p.txt. Any change of
 a trajectory, from a commit or from the CPU it runs on, fails until the golden file is
 regenerated on purpose (and docs/study.md with it: make study). Python standard library only.
 
@@ -22,7 +23,7 @@ import sys
 
 PARTICIPANTS = 2
 SEED = 1
-SCENARIO = "scenarios/fetch-paper.scenario"
+SCENARIO = "scenarios/study-fetch-paper.scenario"
 EXCLUDED = {"wall_s"}  # the only column that depends on the machine's speed
 
 
@@ -56,10 +57,10 @@ def main():
     ap.add_argument("--source", required=True, help="the source tree (scenarios/)")
     ap.add_argument("--out", help="folder for the run")
     ap.add_argument("--trials", help="check this trials.csv instead of running pks-study")
-    ap.add_argument("--golden", help="default: SOURCE/tests/study/golden/fetch-paper-2p.txt")
+    ap.add_argument("--golden", help="default: SOURCE/tests/study/golden/study-fetch-paper-2p.txt")
     ap.add_argument("--update", action="store_true", help="write the golden file from this run")
     a = ap.parse_args()
-    golden = a.golden or os.path.join(a.source, "tests", "study", "golden", "fetch-paper-2p.txt")
+    golden = a.golden or os.path.join(a.source, "tests", "study", "golden", "study-fetch-paper-2p.txt")
     if a.trials:
         if a.update:
             sys.exit("study_golden: --update needs a run (--study, --out), not --trials")

@@ -246,8 +246,9 @@ inline Params preset_params(Preset p) {
       out.dt = 1.0; out.h = 11.0; out.tau = 3.0; out.w = 0.5;
       out.sns = true;
       out.rollout_executor = true;
-      // Chosen on scenarios/tune-train-a and -b only (docs/study.md, "The recommended preset"):
-      out.law_damping = 0.03;
+      // Chosen on the training scenarios only (scenarios/tune-train-a, -b; law_damping re-chosen
+      // with -c, 2026-12-23: docs/study.md, "The recommended preset"):
+      out.law_damping = 0.05;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
       out.pull_accel_share = 0.1;
