@@ -54,12 +54,20 @@ bool same(const pks_study::StudyResult& a, const pks_study::StudyResult& b) {
   return true;
 }
 
-void test_deterministic(void** state) {
-  (void)state;
-  const pks_study::Scenario sc = pks_study::parse_scenario(kShort, "short.scenario", ".");
+pks_study::Scenario short_scenario() { return pks_study::parse_scenario(kShort, "short.scenario", "."); }
+
+// Seed 42, no progress line.
+pks_study::StudyOptions short_options() {
   pks_study::StudyOptions o;
   o.seed = 42;
   o.progress = false;
+  return o;
+}
+
+void test_deterministic(void** state) {
+  (void)state;
+  const pks_study::Scenario sc = short_scenario();
+  pks_study::StudyOptions o = short_options();
   std::printf("seed %llu\n", static_cast<unsigned long long>(o.seed));
   o.jobs = 1;
   const pks_study::StudyResult a = pks_study::run_study(sc, o);
@@ -85,10 +93,8 @@ void test_deterministic(void** state) {
 // results are those of the untraced run.
 void test_trace(void** state) {
   (void)state;
-  const pks_study::Scenario sc = pks_study::parse_scenario(kShort, "short.scenario", ".");
-  pks_study::StudyOptions o;
-  o.seed = 42;
-  o.progress = false;
+  const pks_study::Scenario sc = short_scenario();
+  pks_study::StudyOptions o = short_options();
   o.jobs = 2;
   const pks_study::StudyResult plain = pks_study::run_study(sc, o);
   char dir[] = "/tmp/pks_trace_XXXXXX";
