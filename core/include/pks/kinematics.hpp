@@ -474,11 +474,9 @@ inline T damping_lambda2(T m, double damping_max, double m0) {
 
 // Wraps an angle to [-pi, pi]. Identity inside one turn; within a few ulp of std::remainder
 // for |x| < 1e6 rad (cheaper: no libm call on the common path). Inline: it sits in every
-// rollout step. The reduction is lanes::wrap_reduce, the lanes' too.
-inline double wrap_angle(double x) {
-  if (x >= -kPi && x <= kPi) return x;
-  return lanes::wrap_reduce(x);
-}
+// rollout step. The one definition is lanes::wrap_angle (its reduction lanes::wrap_reduce), the
+// lanes' too.
+inline double wrap_angle(double x) { return lanes::wrap_angle(x); }
 
 // a - b for two joint values; for continuous joints the shortest signed difference in
 // [-pi, pi] (correct for negative differences too: -6.0 rad gives +0.283, not 12.28).

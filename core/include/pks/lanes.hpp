@@ -70,8 +70,10 @@ inline void store(double* p, T v) {
 }
 static_assert(kLanes == 8 || kLanes == 4, "splat() and bits() are written for 4 or 8 lanes");
 template <class T = V>
-inline T splat(double c) {  // one broadcast
-  if constexpr (kLanes == 8) {
+inline T splat(double c) {  // one broadcast (a double: c itself)
+  if constexpr (sizeof(T) == sizeof(double)) {
+    return c;
+  } else if constexpr (kLanes == 8) {
     return T{c, c, c, c, c, c, c, c};
   } else {
     return T{c, c, c, c};
@@ -96,6 +98,8 @@ inline double vabs(double x) { return std::fabs(x); }
 inline double vsqrt(double x) { return std::sqrt(x); }
 inline double vatan2(double y, double x) { return math::atan2(y, x); }
 inline void vsincos(double x, double* s, double* c) { math::sincos(x, s, c); }
+// static_cast<long>(x) back to double, for |x| below long's range (the plant's substep counts).
+inline double vtrunc(double x) { return static_cast<double>(static_cast<long>(x)); }
 // Entry i of an array of T kept as doubles: a double's array, or lanes stored [entry][lane]
 // (a V is kLanes consecutive doubles), so that a kernel reads the scalar code's and the lanes'
 // stored state (a factor, a Jacobian, a joint vector) through one expression.
@@ -203,6 +207,11 @@ inline unsigned bits(Mask m) {
 #endif
 }
 
+// Whether any lane's test holds (a double's: the test), for a branch around work that only
+// some lanes need.
+inline bool any(bool m) { return m; }
+inline bool any(Mask m) { return bits(m) != 0u; }
+
 // wrap_angle()'s reduction to [-pi, pi] without its range test, for T a double or a V: inside
 // [-pi, pi] it returns x itself or, at +-pi, -+pi. The one definition of the reduction: the
 // scalar wrap_angle, the lanes' and the Voronoi scan's distances (pks/predikcs.hpp) take it.
@@ -215,7 +224,12 @@ inline T wrap_reduce(T x) {
   r = select(r < -kPi, r + kTwoPi, r);
   return r;
 }
-// wrap_angle() per lane: the identity inside [-pi, pi], else its reduction.
+// wrap_angle() per lane: the identity inside [-pi, pi], else its reduction. A double takes the
+// branch (pks::wrap_angle is this one).
+inline double wrap_angle(double x) {
+  if (x >= -kPi && x <= kPi) return x;
+  return wrap_reduce(x);
+}
 template <class T>
 inline T wrap_angle(T x) {
   return select((x >= -kPi) & (x <= kPi), x, wrap_reduce(x));

@@ -33,21 +33,71 @@ namespace plant_detail {
 
 inline double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
-// Sum of v_1..v_n for the discrete ramp v_i = v0 + s*i*a*d (until it reaches vc, then vc).
-// m = number of full acceleration substeps before the target is reached.
-inline double ramp_sum(double v0, double vc, double ad, long m, long n) {
-  const double s = vc >= v0 ? 1.0 : -1.0;
-  if (n <= m) {
-    return static_cast<double>(n) * v0 + s * ad * 0.5 * static_cast<double>(n) * static_cast<double>(n + 1);
-  }
-  return static_cast<double>(m) * v0 + s * ad * 0.5 * static_cast<double>(m) * static_cast<double>(m + 1) +
-         static_cast<double>(n - m) * vc;
+// Sum of v_1..v_n for the discrete ramp v_i = v0 + s*i*a*d (until it reaches vc, then vc), for
+// T a double or a V (one lane per rollout; docs/design.md, "One definition for a double and for
+// lanes"). m = number of full acceleration substeps before the target is reached; the counts are
+// held in T (exact: they are far below 2^53).
+template <class T>
+[[gnu::always_inline]] inline T ramp_sum(T v0, T vc, double ad, T m, T n) {
+  const T s = lanes::select(vc >= v0, lanes::splat<T>(1.0), lanes::splat<T>(-1.0));
+  const T full = n * v0 + s * ad * 0.5 * n * (n + 1.0);
+  const T part = m * v0 + s * ad * 0.5 * m * (m + 1.0) + (n - m) * vc;
+  return lanes::select(n <= m, full, part);
 }
 
-// Velocity after n substeps of the ramp.
-inline double ramp_velocity(double v0, double vc, double ad, long m, long n) {
-  const double s = vc >= v0 ? 1.0 : -1.0;
-  return n <= m ? v0 + s * ad * static_cast<double>(n) : vc;
+// One joint of plant_step_closed for T a double or a V: the commanded velocity qc, the joint's
+// limits, n substeps of d seconds (ad = accel * d); q and v updated in place. Every branch of the
+// model is a select (a double's is a branch), the same operations for both.
+template <class T>
+[[gnu::always_inline]] inline void joint_step_closed(T qc, double vmax, double lower, double upper,
+                                                     bool bounded, long n, double d, double ad,
+                                                     T* q, T* v) {
+  using M = decltype(T{} < T{});
+  const T vc = lanes::select(qc < -vmax, lanes::splat<T>(-vmax),
+                             lanes::select(qc > vmax, lanes::splat<T>(vmax), qc));
+  const T v0 = *v;
+  T qj = *q;
+  const T nd = lanes::splat<T>(static_cast<double>(n));
+  const T n1 = nd + 1.0;
+  // Full acceleration substeps before the target is within one substep's change. The reference
+  // takes the final partial step exactly onto vc, which ramp_sum models as the (m+1)-th value
+  // being vc. Truncation = floor for gap >= 0 (no libm call); compared in double first so that a
+  // huge ratio (a wild measured velocity) never reaches an out-of-range integer conversion.
+  const T gap = lanes::vabs(vc - v0);
+  const T md = gap / ad;
+  T m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat<T>(0.0), md)));
+  const M landed = (m > 0.0) & (m * ad >= gap);  // exactly divisible: step m lands on vc
+  m = lanes::select(landed, m - 1.0, m);
+  m = lanes::select(m > nd, nd, m);
+  // The velocity changes sign at most once; split the sum there so that each piece moves the
+  // position monotonically (clamping a monotone piece once at its end is exact). i0: the first
+  // substep whose velocity has the other sign (or is zero); the first piece is substeps
+  // 1 .. i0-1. During the ramp v_i = v0 + s*i*ad; substep m+1 lands on vc.
+  // (Only computed where some lane flips, and the second piece only where some lane has one:
+  // a double's branches, as the scalar code was.)
+  const M flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
+  T split = nd;  // substeps in the first piece
+  if (lanes::any(flips)) {
+    const T r0 = lanes::vabs(v0) / ad;
+    T i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat<T>(0.0), r0)));
+    i0 = lanes::select(i0 < r0, i0 + 1.0, i0);  // ceil, no libm
+    i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
+    split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
+  }
+  const T lo = lanes::splat<T>(lower), hi = lanes::splat<T>(upper);
+  const T rs_split = ramp_sum(v0, vc, ad, m, split);
+  qj += d * rs_split;
+  if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
+  const M second = split < nd;
+  if (lanes::any(second)) {
+    T q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
+    if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
+    qj = lanes::select(second, q2, qj);
+  }
+  if (!bounded) qj = lanes::wrap_angle(qj);
+  const T s = lanes::select(vc >= v0, lanes::splat<T>(1.0), lanes::splat<T>(-1.0));
+  *q = qj;
+  *v = lanes::select(nd <= m, v0 + s * ad * nd, vc);
 }
 
 }  // namespace plant_detail
@@ -79,50 +129,21 @@ void plant_step_substeps(const PlantLimits& L, const VecN<N>& qdot_cmd, double d
   }
 }
 
-// Closed form of the same discrete model, O(N).
+// Closed form of the same discrete model, O(N): plant_detail::joint_step_closed per joint (the
+// rollout lanes' LaneOps::plant too).
 template <int N>
 void plant_step_closed(const PlantLimits& L, const VecN<N>& qdot_cmd, double duration,
                        VecN<N>* q, VecN<N>* v) {
-  using namespace plant_detail;
   const long n = plant_substeps(duration, L.substep);
   const double d = duration / static_cast<double>(n);
   const double ad = L.accel * d;
   for (int j = 0; j < N; ++j) {  // bound: N joints
-    const double vc = clampd(qdot_cmd(j), -L.velocity[j], L.velocity[j]);
-    const double v0 = (*v)(j);
-    double qj = (*q)(j);
-    // Full acceleration substeps before the target is within one substep's change. The
-    // reference takes the final partial step exactly onto vc, which ramp_sum models as the
-    // (m+1)-th value being vc.
-    const double gap = std::fabs(vc - v0);
-    // Truncation = floor for gap >= 0 (no libm call); compared in double first so that a huge
-    // ratio (a wild measured velocity) never reaches an out-of-range integer conversion.
-    const double md = gap / ad;
-    long m = md >= static_cast<double>(n + 1) ? n + 1 : static_cast<long>(md);
-    if (m > 0 && static_cast<double>(m) * ad >= gap) --m;  // exactly divisible: step m lands on vc
-    if (m > n) m = n;
-    // The velocity changes sign at most once; split the sum there so that each piece moves the
-    // position monotonically (clamping a monotone piece once at its end is exact).
-    long split = n;  // substeps in the first piece
-    if (v0 != 0.0 && vc != 0.0 && ((v0 > 0.0) != (vc > 0.0))) {
-      // i0: the first substep whose velocity has the other sign (or is zero); the first piece is
-      // substeps 1 .. i0-1. During the ramp v_i = v0 + s*i*ad; substep m+1 lands on vc.
-      const double r0 = std::fabs(v0) / ad;
-      long i0 = r0 >= static_cast<double>(n + 1) ? n + 1 : static_cast<long>(r0);  // ceil, no libm
-      if (static_cast<double>(i0) < r0) ++i0;
-      if (i0 > m + 1) i0 = m + 1;
-      split = i0 - 1 < n ? i0 - 1 : n;
-    }
-    const bool bounded = L.types[j] != JointType::kContinuous;
-    qj += d * ramp_sum(v0, vc, ad, m, split);
-    if (bounded) qj = clampd(qj, L.lower[j], L.upper[j]);
-    if (split < n) {
-      qj += d * (ramp_sum(v0, vc, ad, m, n) - ramp_sum(v0, vc, ad, m, split));
-      if (bounded) qj = clampd(qj, L.lower[j], L.upper[j]);
-    }
-    if (!bounded) qj = wrap_angle(qj);
+    double qj = (*q)(j), vj = (*v)(j);
+    plant_detail::joint_step_closed<double>(qdot_cmd(j), L.velocity[j], L.lower[j], L.upper[j],
+                                            L.types[j] != JointType::kContinuous, n, d, ad, &qj,
+                                            &vj);
     (*q)(j) = qj;
-    (*v)(j) = ramp_velocity(v0, vc, ad, m, n);
+    (*v)(j) = vj;
   }
 }
 

@@ -13,8 +13,9 @@
 //   transition_reward                              -> reward()
 // Some of these are the scalar code's own templates instantiated on V (docs/design.md, "One
 // definition for a double and for lanes"): the LDL^T and its substitution, eq. 10
-// (ldl6_solve_with_nullspace), the damping rule, the angle reduction and the whole reward
-// (transition_reward<T>); the rest is written here a second time, operation for operation.
+// (ldl6_solve_with_nullspace), the damping rule, the angle reduction, the plant
+// (plant_detail::joint_step_closed) and the whole reward (transition_reward<T>); the rest is
+// written here a second time, operation for operation.
 // Eigen's fixed-size products and norms sum in halves (lanes::Halves); the hand-written loops
 // of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
 // be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
@@ -64,49 +65,17 @@ struct LaneOps {
     *ok_out = ok;
   }
 
-  // plant_step_closed with every branch as a select, the integer substep counts held in
-  // doubles (exact: they are below 2^53).
-  static V ramp_sum(V v0, V vc, double ad, V m, V n) {
-    const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
-    const V full = n * v0 + sgn * ad * 0.5 * n * (n + 1.0);
-    const V part = m * v0 + sgn * ad * 0.5 * m * (m + 1.0) + (n - m) * vc;
-    return lanes::select(n <= m, full, part);
-  }
+  // plant_step_closed on every lane (the one definition, plant_detail::joint_step_closed).
   static void plant(const PlantLimits& P, double dt, const V* qdot, double (*q)[W], double (*v)[W]) {
     const long n = plant_substeps(dt, P.substep);
     const double d = dt / static_cast<double>(n);
     const double ad = P.accel * d;
-    const V nd = lanes::splat(static_cast<double>(n));
-    const V n1 = nd + 1.0;
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      const V qc = qdot[j];
-      const V vc = lanes::select(qc < -P.velocity[j], lanes::splat(-P.velocity[j]),
-                                 lanes::select(qc > P.velocity[j], lanes::splat(P.velocity[j]), qc));
-      const V v0 = lanes::load(v[j]);
-      V qj = lanes::load(q[j]);
-      const V gap = lanes::vabs(vc - v0);
-      const V md = gap / ad;
-      V m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat(0.0), md)));
-      m = lanes::select((m > 0.0) & (m * ad >= gap), m - 1.0, m);
-      m = lanes::select(m > nd, nd, m);
-      const Mask flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
-      const V r0 = lanes::vabs(v0) / ad;
-      V i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat(0.0), r0)));
-      i0 = lanes::select(i0 < r0, i0 + 1.0, i0);
-      i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
-      const V split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
-      const bool bounded = P.types[j] != JointType::kContinuous;
-      const V lo = lanes::splat(P.lower[j]), hi = lanes::splat(P.upper[j]);
-      const V rs_split = ramp_sum(v0, vc, ad, m, split);
-      qj += d * rs_split;
-      if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
-      V q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
-      if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
-      qj = lanes::select(split < nd, q2, qj);
-      if (!bounded) qj = lanes::wrap_angle(qj);
-      const V sgn = lanes::select(vc >= v0, lanes::splat(1.0), lanes::splat(-1.0));
+      V qj = lanes::load(q[j]), vj = lanes::load(v[j]);
+      plant_detail::joint_step_closed<V>(qdot[j], P.velocity[j], P.lower[j], P.upper[j],
+                                         P.types[j] != JointType::kContinuous, n, d, ad, &qj, &vj);
       lanes::store(q[j], qj);
-      lanes::store(v[j], lanes::select(nd <= m, v0 + sgn * ad * nd, vc));
+      lanes::store(v[j], vj);
     }
   }
 
