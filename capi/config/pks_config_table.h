@@ -171,6 +171,8 @@
     "not in the paper: cap on the nullspace pull's largest joint speed, rad/s (0 off)")            \
   X(PKS_CFG_REAL, predikcs.pull_accel_share, "pull_accel_share", 0.0, 1.0, PKS_CAP_NONE,           \
     "not in the paper: per-cycle change of the nullspace term, share of the accel box (0 off)")    \
+  X(PKS_CFG_REAL, predikcs.law_angular_weight, "law_angular_weight", 1e-3, 100.0, PKS_CAP_NONE,    \
+    "not in the paper: weight of the twist's angular rows in law_damping's solve (1 unweighted)")  \
   PKS_CONFIG_REWARD_ROWS(X, predikcs.reward, "reward_")                                            \
   /* PrediKCT (section 3) */                                                                       \
   X(PKS_CFG_REAL, predikct.window_s, "tree_window", 1e-3, 100.0, PKS_CAP_NONE,                     \

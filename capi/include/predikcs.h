@@ -63,9 +63,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 6
+#define PKS_VERSION_MINOR 7
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.6.0"
+#define PKS_VERSION_STRING "0.7.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -355,6 +355,10 @@ typedef struct pks_predikcs_config_t {
                               at this largest joint speed (direction kept), [0, 100]; 0 = no cap */
   double pull_accel_share; /* not in the paper: > 0 lets the nullspace term change per cycle by at
                               most this share of accel_limit * period per joint, [0, 1]; 0 = off */
+  double law_angular_weight; /* not in the paper: with law_damping > 0, the weight of the twist's
+                              angular rows in that damped solve (fast path and rollouts), [1e-3,
+                              100]; 1 = unweighted (every preset but PKS_PRESET_PREDIKCS, whose
+                              0.375 ~ 1/2.67 weighs them as the study's pose distance, eq. 22) */
   int32_t rollout_executor; /* 0/1: the rollouts step the executor (Saturation in the Null Space
                               within each rollout step's velocity, position and acceleration
                               boxes) instead of eq. 10 and the clamp; 1 only in PKS_PRESET_PREDIKCS */

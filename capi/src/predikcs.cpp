@@ -307,6 +307,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.law_damping = c.predikcs.law_damping;
   p.pull_speed_max = c.predikcs.pull_speed_max_rad_s;
   p.pull_accel_share = c.predikcs.pull_accel_share;
+  p.law_angular_weight = c.predikcs.law_angular_weight;
   p.rollout_executor = c.predikcs.rollout_executor != 0;
   reward_to(c.predikcs.reward, &p.reward);
   p.op_model = c.op.model == PKS_OP_MODEL_LINE      ? pks::OperatorModelKind::kLine
@@ -362,6 +363,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->predikcs.law_damping = p.law_damping;
   c->predikcs.pull_speed_max_rad_s = p.pull_speed_max;
   c->predikcs.pull_accel_share = p.pull_accel_share;
+  c->predikcs.law_angular_weight = p.law_angular_weight;
   c->predikcs.rollout_executor = p.rollout_executor ? 1 : 0;
   c->predikcs.reserved1 = 0;
   reward_from(p.reward, &c->predikcs.reward);

@@ -421,6 +421,7 @@ static void test_executor_config(void** s) {
     /* The recommended preset's additions are off in every other preset. */
     assert_int_equal(cfg.predikcs.rollout_executor, p == PKS_PRESET_PREDIKCS);
     assert_true((cfg.predikcs.law_damping > 0.0) == (p == PKS_PRESET_PREDIKCS));
+    assert_true((cfg.predikcs.law_angular_weight != 1.0) == (p == PKS_PRESET_PREDIKCS));
     assert_true((cfg.predikcs.best_confidence > 0.0) == (p == PKS_PRESET_PREDIKCS));
     assert_int_equal(cfg.predikcs.reserved1, 0);
     assert_true((cfg.servo_cond_halt > 0.0) == (p == PKS_PRESET_SERVO_LIKE));

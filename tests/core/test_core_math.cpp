@@ -246,6 +246,54 @@ static void test_refactor_bits(void** state) {
   }
 }
 
+// refactor_weighted(w, d2) after factor(J) solves as factor(W J, d2) does, W = diag(1,1,1,w,w,w)
+// (to rounding: W J J^T W is formed from the kept J J^T); the undamped weighted solve of W u is
+// J's own minimum-norm solve of u (W J qdot = W u is J qdot = u), and the damped one keeps the
+// nullspace of J.
+static void test_refactor_weighted(void** state) {
+  (void)state;
+  std::mt19937_64 rng(2323);
+  std::normal_distribution<double> n01;
+  double worst_w = 0.0, worst_u = 0.0, worst_n = 0.0;
+  for (int trial = 0; trial < 500; ++trial) {
+    Jacobian<7> J;
+    for (int i = 0; i < J.size(); ++i) J(i) = n01(rng);
+    const double w = 0.2 + 0.1 * (trial % 9), d2 = trial % 2 ? 0.0 : 2.5e-3;
+    Jacobian<7> WJ = J;
+    WJ.bottomRows<3>() *= w;
+    Vec6 u;
+    VecN<7> z;
+    for (int i = 0; i < 6; ++i) u(i) = n01(rng);
+    for (int i = 0; i < 7; ++i) z(i) = n01(rng);
+    Vec6 wu = u;
+    wu.tail<3>() *= w;
+    PseudoInverse<7> A, B, C;
+    assert_true(A.factor(J, 0.0));
+    assert_true(A.refactor_weighted(w, d2));
+    assert_true(B.factor(WJ, d2));
+    assert_true(C.factor(J, 0.0));
+    const VecN<7> sa = A.solve(wu), sb = B.solve(wu);
+    worst_w = std::fmax(worst_w, (sa - sb).norm() / (1.0 + sb.norm()));
+    assert_true((sa - sb).norm() <= 1e-10 * (1.0 + sb.norm()));
+    if (d2 == 0.0) {
+      const VecN<7> sc = C.solve(u);
+      worst_u = std::fmax(worst_u, (sa - sc).norm() / (1.0 + sc.norm()));
+      assert_true((sa - sc).norm() <= 1e-9 * (1.0 + sc.norm()));
+    }
+    // The nullspace of W J is J's: the weighted projection against the weighted factor's own
+    // (B), and undamped against J's (C).
+    const VecN<7> pa = A.project_nullspace(z, 2), pb = B.project_nullspace(z, 2);
+    worst_n = std::fmax(worst_n, (pa - pb).norm() / (1.0 + pb.norm()));
+    assert_true((pa - pb).norm() <= 1e-10 * (1.0 + pb.norm()));
+    if (d2 == 0.0) {
+      const VecN<7> pc = C.project_nullspace(z, 2);
+      assert_true((pa - pc).norm() <= 1e-9 * (1.0 + pc.norm()));
+    }
+  }
+  std::printf("refactor_weighted: worst against factor(W J) %.2e, undamped against J's own %.2e, "
+              "projection %.2e\n", worst_w, worst_u, worst_n);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_joint_difference_negative_unwrap),
@@ -256,6 +304,7 @@ int main(void) {
       cmocka_unit_test(test_singular_jacobian),
       cmocka_unit_test(test_products_match_eigen_bits),
       cmocka_unit_test(test_refactor_bits),
+      cmocka_unit_test(test_refactor_weighted),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

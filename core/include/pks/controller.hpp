@@ -174,7 +174,15 @@ class Controller {
     // The cycle's kinematics live in the state, not on the stack (a 6x7 Jacobian and its
     // factorization are most of a kilobyte: docs/embedded.md's stack bound).
     ChainEval<N>& ev = ev_;
-    chain_.evaluate(in.q, p_.damping_max, p_.damping_manip_threshold, &ev);
+    if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0) {
+      // The law refactors with its own damping (law_factor) from the undamped factor: the
+      // rule's lambda only flags the cycle (the same output, one LDL^T fewer).
+      chain_.evaluate(in.q, 0.0, p_.damping_manip_threshold, &ev);
+      if (damping_applies(ev.m, p_.damping_max, p_.damping_manip_threshold))
+        ev.lambda2 = damping_lambda2(ev.m, p_.damping_max, p_.damping_manip_threshold);
+    } else {
+      chain_.evaluate(in.q, p_.damping_max, p_.damping_manip_threshold, &ev);
+    }
     out->manipulability = ev.m;
     if (!stale && !zero) op_.observe(ev.pose, in.twist);
 
@@ -198,18 +206,16 @@ class Controller {
     } else {
       // The servo-like rules scale the twist before the law (Servo scales its command).
       const double servo = servo_scale(in, ev);
-      StepInput<N> scaled;
-      const StepInput<N>* law_in = &in;
-      if (servo < 1.0) {
-        scaled = in;
-        scaled.twist *= servo;
-        law_in = &scaled;
-      }
+      // The law's twist: servo-scaled, and W u for PrediKCS's weighted law (law_twist).
+      Vec6 u = in.twist;
+      if (servo < 1.0) u *= servo;
+      if (p_.algorithm == Algorithm::kPrediKCS && law_weighted(p_))
+        u.template tail<3>() *= p_.law_angular_weight;  // W u (law_twist, in place)
       Vec task, null;
-      fast_path(*law_in, ev, out, &task, &null);
+      fast_path(in, u, ev, out, &task, &null);
       if (p_.pull_accel_share > 0.0) limit_null_change(ev, &null);
       if (p_.sns) {
-        last_null_ = execute(box, ev, law_in->twist, task, null, out, &qdot) * null;
+        last_null_ = execute(box, ev, u, task, null, out, &qdot) * null;
       } else {
         const double s = p_.nullspace_within_limits ? nullspace_scale(box, task, null, out) : 1.0;
         qdot = task + s * null;
@@ -277,10 +283,11 @@ class Controller {
 
   // The law, as its task part J^+ u and its nullspace part (I - J^+ J) z (zero for the
   // algorithms without one): two solves with the cycle's factorization. With an imposed target
-  // (set_nullspace_target) z is the pull toward it, for every algorithm.
-  void fast_path(const StepInput<N>& in, ChainEval<N>& ev, StepOutput<N>* out, Vec* task,
-                 Vec* null) {
-    task_part(in, ev, task);
+  // (set_nullspace_target) z is the pull toward it, for every algorithm. u: the law's twist (the
+  // caller's, servo-scaled and weighted: Controller::step).
+  void fast_path(const StepInput<N>& in, const Vec6& u, ChainEval<N>& ev, StepOutput<N>* out,
+                 Vec* task, Vec* null) {
+    task_part(u, ev, task);
     // (null set in each case rather than zeroed first: on the target a zeroing is a memset call.)
     if (has_imposed_) {
       out->target = imposed_;
@@ -297,7 +304,7 @@ class Controller {
         *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J, chain_.types()));
         return;
       case Algorithm::kPrediKCT:
-        *null = search_.kct.decide(in.q, in.v, in.twist, op_, &rng_) - *task;
+        *null = search_.kct.decide(in.q, in.v, u, op_, &rng_) - *task;
         return;
       case Algorithm::kPrediKCS: {
         Vec target;
@@ -321,11 +328,10 @@ class Controller {
   // squares with the constant damping for the damped baseline, and with law_damping for PrediKCS
   // when set (as in the rollouts, PrediKCS::evaluate). ev.P holds ev.J: the refactor reuses
   // evaluate's J J^T. Cost: at most one LDL^T and one solve.
-  void task_part(const StepInput<N>& in, ChainEval<N>& ev, Vec* task) const {
+  void task_part(const Vec6& u, ChainEval<N>& ev, Vec* task) const {
     if (p_.algorithm == Algorithm::kDamped) ev.P.refactor(p_.damping * p_.damping);
-    if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0)
-      ev.P.refactor(p_.law_damping * p_.law_damping);
-    *task = ev.P.solve(in.twist);
+    if (p_.algorithm == Algorithm::kPrediKCS && p_.law_damping > 0.0) law_factor<N>(p_, &ev);
+    *task = ev.P.solve(u);  // (the caller weighted the twist with law_twist)
   }
 
   // The safety boxes of one cycle (see safety_box).

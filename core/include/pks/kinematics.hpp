@@ -195,6 +195,25 @@ class PseudoInverse {
     return factor_own(damping2);
   }
 
+  // The last factor()'s J and J J^T weighted by W = diag(1, 1, 1, w, w, w) (W J and
+  // W J J^T W: the angular rows; PrediKCS's law_angular_weight), then refactor(damping2). The
+  // solves are then those of W J (a twist passed to them must be W u). Cost: 3 N + 15
+  // multiplications and the LDL^T, no second J J^T.
+  // The kept J J^T stays J's (a refactor() after this one would pair it with W J: none does).
+  bool refactor_weighted(double w, double damping2) {
+    J_.template bottomRows<3>() *= w;
+    const double w2 = w * w;
+    damping2_ = damping2;
+    double A[6][6];
+#pragma GCC unroll 6
+    for (int r = 0; r < 6; ++r) {    // bound: 6 rows; J J^T (r, c), c <= r, is kept at L_[c][r]
+#pragma GCC unroll 6
+      for (int c = 0; c <= r; ++c) A[r][c] = r < 3 ? L_[c][r] : L_[c][r] * (c < 3 ? w : w2);  // bound: r + 1
+      A[r][r] += damping2;
+    }
+    return ldl(A);
+  }
+
   // factor(jacobian(), damping2) from the J J^T the last factor() computed (kept, whether or
   // not that factorization succeeded): the same bits, without the 21 N multiply-adds and the
   // copy of J. For another damping of the same J (the law's, after the undamped evaluation).

@@ -139,6 +139,10 @@ struct Params {
   // With law_damping the nullspace term is projected twice (PseudoInverse::project_nullspace):
   // one damped projection lets lambda^2 (J J^T + lambda^2 I)^-1 J z into the task.
   double law_damping = 0.0;
+  // With law_damping: the weight of the task's angular rows in that damped solve, fast path and
+  // rollouts (law_factor; 1 = unweighted). 1 / 2.67 weighs linear against angular error as the
+  // study's pose distance does (eq. 22: 2.67 m^-1 against 1 rad^-1).
+  double law_angular_weight = 1.0;
   bool rollout_executor = false;
   // The largest joint speed of the nullspace pull alpha (q* - q), rad/s (0 = no cap): the pull
   // is scaled down, direction kept (PrediKCS::pull). A fast nullspace motion that the
@@ -249,6 +253,9 @@ inline Params preset_params(Preset p) {
       // Chosen on the training scenarios only (scenarios/tune-train-a, -b; law_damping re-chosen
       // with -c, 2026-12-23: docs/study.md, "The recommended preset"):
       out.law_damping = 0.05;
+      // The twist's angular rows weighted as eq. 22 weighs them against the linear ones (1/2.67;
+      // chosen on the six training runs, 2026-12-23: docs/study.md, "The law weighted as eq. 22").
+      out.law_angular_weight = 0.375;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
       out.pull_accel_share = 0.1;

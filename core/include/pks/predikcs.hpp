@@ -54,6 +54,31 @@ VecN<N> nullspace_pull(const Chain<N>& chain, const Params& p, const VecN<N>& ta
 // law_damping (the damped projection's leak into the task squared), else eq. 10's one. O(1).
 inline int law_nullspace_passes(const Params& p) { return p.law_damping > 0.0 ? 2 : 1; }
 
+// PrediKCS's law with law_damping: damped least squares with the constant lambda, its task
+// weighted as the study's pose distance (eq. 22) when law_angular_weight != 1: the angular rows
+// of J and of the twist times that weight, so that where the twist cannot be followed exactly
+// the solve trades linear against angular error as eq. 22 does (W J qdot = W u is J qdot = u
+// where it can). The one definition of the law's factorization and twist: the fast path
+// (Controller::task_part) and the rollouts (PrediKCS::evaluate, law) use them. ev holds the
+// unweighted J and m; ev->P its weighted factor. Cost: the LDL^T alone, or with the weight
+// 3 N + 15 multiplications more (PseudoInverse::refactor_weighted). Must follow the undamped
+// factor of ev->J (Chain::evaluate).
+template <int N>
+void law_factor(const Params& p, ChainEval<N>* ev) {
+  if (p.law_angular_weight != 1.0)
+    ev->P.refactor_weighted(p.law_angular_weight, p.law_damping * p.law_damping);
+  else
+    ev->P.refactor(p.law_damping * p.law_damping);  // J J^T from the undamped factor
+}
+inline bool law_weighted(const Params& p) { return p.law_damping > 0.0 && p.law_angular_weight != 1.0; }
+// The twist as the law's factorization takes it: W u (law_factor). O(1).
+inline Vec6 law_twist(const Params& p, const Vec6& u) {
+  if (!law_weighted(p)) return u;
+  Vec6 w = u;
+  w.template tail<3>() *= p.law_angular_weight;
+  return w;
+}
+
 template <class Profile>
 class PrediKCS {
  public:
@@ -698,14 +723,15 @@ class PrediKCS {
     }
     chain_->evaluate(q, 0.0, p_.damping_manip_threshold, ev);  // m from the undamped factor
     ev->lambda2 = p_.law_damping * p_.law_damping;
-    ev->P.refactor(ev->lambda2);  // J J^T from the undamped factor
+    law_factor<N>(p_, ev);
   }
 
   // The law's joint velocity for one rollout step of dt from (q, v): eq. 10, or with
   // rollout_executor the fast path's executor (pks/executor.hpp: the same safety boxes over
   // the step, the acceleration box around v, Saturation in the Null Space). Cost: two solves;
   // with the executor at most 2 min(sns_max_iterations, N - 5) factorizations more.
-  Vec law(const ChainEval<N>& cur, const Vec6& u, const Vec& z, const Vec& q, const Vec& v) const {
+  Vec law(const ChainEval<N>& cur, const Vec6& u_in, const Vec& z, const Vec& q, const Vec& v) const {
+    const Vec6 u = law_twist(p_, u_in);  // W u for the weighted factor (law_factor)
     if (!p_.rollout_executor && nullspace_passes() == 1)
       return cur.P.solve_with_nullspace(u, z);  // eq. 10
     // The rollout law's vectors and boxes live in the state (law_), not on the stack: this is the
