@@ -52,9 +52,17 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   // The task-space part of the law: J^+ u, with the damped baseline's own fixed damping.
   if (c.params().algorithm == Algorithm::kDamped)
     ev.P.factor(ev.J, c.params().damping * c.params().damping);
-  if (c.params().law_damping > 0.0)  // the recommended PrediKCS: its law is damped too
-    ev.P.factor(ev.J, c.params().law_damping * c.params().law_damping);
-  const Vec6 want = ev.J * ev.P.solve(in.twist);
+  // The recommended PrediKCS: its law is damped too, and weighted (law_angular_weight w: the
+  // damped solve of W J qdot = W u, W = diag(1, 1, 1, w, w, w)).
+  const double w = c.params().law_damping > 0.0 ? c.params().law_angular_weight : 1.0;
+  Vec6 u = in.twist;
+  if (c.params().law_damping > 0.0) {
+    Jacobian<N> Jw = ev.J;
+    Jw.bottomRows<3>() *= w;
+    u.tail<3>() *= w;
+    ev.P.factor(Jw, c.params().law_damping * c.params().law_damping);
+  }
+  const Vec6 want = ev.J * ev.P.solve(u);
   // The bound: rounding (1e-9) for an exact projection; with the damped law (law_damping
   // lambda) its twice-projected nullspace term leaks (lambda^2 (J J^T + lambda^2 I)^-1)^2 J z,
   // whose norm is at most max_sigma sigma (lambda^2 / (sigma^2 + lambda^2))^2 |z| =
@@ -62,9 +70,11 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   // nullspace change limit the term mixes this cycle's pull with the last ones (each projected,
   // which does not lengthen it): zmax is the largest pull since the controller last dropped its
   // nullspace term (a zero or stale twist).
+  // The weighted law's leak is that bound in W's coordinates: at most 1 / min(w, 1) times it in
+  // J's.
   double bound = 1e-9;
   const double lam = c.params().law_damping;
-  if (lam > 0.0) bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * zmax;
+  if (lam > 0.0) bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * zmax / (w < 1.0 ? w : 1.0);
   return (ev.J * out.qdot - want).norm() / bound;  // must stay below 1
 }
 
