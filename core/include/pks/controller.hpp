@@ -209,8 +209,7 @@ class Controller {
       // The law's twist: servo-scaled, and W u for PrediKCS's weighted law (law_twist).
       Vec6 u = in.twist;
       if (servo < 1.0) u *= servo;
-      if (p_.algorithm == Algorithm::kPrediKCS && law_weighted(p_))
-        u.template tail<3>() *= p_.law_angular_weight;  // W u (law_twist, in place)
+      if (p_.algorithm == Algorithm::kPrediKCS) law_twist(p_, &u);  // W u: the weighted law
       Vec task, null;
       fast_path(in, u, ev, out, &task, &null);
       if (p_.pull_accel_share > 0.0) limit_null_change(ev, &null);

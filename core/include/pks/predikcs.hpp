@@ -71,12 +71,9 @@ void law_factor(const Params& p, ChainEval<N>* ev) {
     ev->P.refactor(p.law_damping * p.law_damping);  // J J^T from the undamped factor
 }
 inline bool law_weighted(const Params& p) { return p.law_damping > 0.0 && p.law_angular_weight != 1.0; }
-// The twist as the law's factorization takes it: W u (law_factor). O(1).
-inline Vec6 law_twist(const Params& p, const Vec6& u) {
-  if (!law_weighted(p)) return u;
-  Vec6 w = u;
-  w.template tail<3>() *= p.law_angular_weight;
-  return w;
+// The twist as the law's factorization takes it: u becomes W u (law_factor), in place. O(1).
+inline void law_twist(const Params& p, Vec6* u) {
+  if (law_weighted(p)) u->template tail<3>() *= p.law_angular_weight;
 }
 
 template <class Profile>
@@ -731,7 +728,8 @@ class PrediKCS {
   // the step, the acceleration box around v, Saturation in the Null Space). Cost: two solves;
   // with the executor at most 2 min(sns_max_iterations, N - 5) factorizations more.
   Vec law(const ChainEval<N>& cur, const Vec6& u_in, const Vec& z, const Vec& q, const Vec& v) const {
-    const Vec6 u = law_twist(p_, u_in);  // W u for the weighted factor (law_factor)
+    Vec6 u = u_in;
+    law_twist(p_, &u);  // W u for the weighted factor (law_factor)
     if (!p_.rollout_executor && nullspace_passes() == 1)
       return cur.P.solve_with_nullspace(u, z);  // eq. 10
     // The rollout law's vectors and boxes live in the state (law_), not on the stack: this is the
