@@ -2,8 +2,12 @@
 // pks-replay's core (tools/replay/replay.cpp) on the real sample recording: the twist stream at
 // its recorded timing through every controller, deterministic, with PrediKCS on the line
 // operator model, and the real arm's own trajectory measured the same way.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "replay.hpp"
@@ -45,6 +49,36 @@ void test_replay_sample(void** state) {
   assert_true(std::isfinite(real.metrics.local_error));
 }
 
+// PKS_STUDY_TRACE_DIR: one CSV per recording and controller, a header and a row per control
+// step; the traced run gives the same errors as the untraced one.
+void test_replay_trace(void** state) {
+  (void)state;
+  const pks_replay::Recording rec = pks_replay::load_recording(kBag);
+  pks_replay::ReplayOptions opt;
+  opt.budget_steps_per_s = 20000.0;
+  const pks_study::ControllerSpec spec{"predikcs", "predikcs", {}};
+  const pks_replay::ReplayResult plain = pks_replay::replay(rec, spec, opt);
+  char dir[] = "/tmp/pks_replay_trace_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  assert_int_equal(setenv("PKS_STUDY_TRACE_DIR", dir, 1), 0);
+  const pks_replay::ReplayResult traced = pks_replay::replay(rec, spec, opt);
+  assert_int_equal(unsetenv("PKS_STUDY_TRACE_DIR"), 0);
+  assert_true(plain.metrics.errors == traced.metrics.errors);
+  const std::string f = std::string(dir) + "/sample_bags_baseline.bag_predikcs.csv";
+  std::ifstream in(f);
+  assert_true(in.good());
+  std::string line;
+  std::getline(in, line);
+  assert_true(line.rfind("t,u0,u1,u2,u3,u4,u5,q0,", 0) == 0);
+  assert_true(line.find(",task_scale,manipulability,flags") != std::string::npos);
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  assert_int_equal(rows, traced.control_steps);
+  in.close();
+  assert_int_equal(std::remove(f.c_str()), 0);
+  assert_int_equal(rmdir(dir), 0);
+}
+
 void test_bad_file(void** state) {
   (void)state;
   try {
@@ -57,6 +91,7 @@ void test_bad_file(void** state) {
 }  // namespace
 
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_replay_sample), cmocka_unit_test(test_bad_file)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_replay_sample), cmocka_unit_test(test_replay_trace),
+                                      cmocka_unit_test(test_bad_file)};
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 
 #include "pks/kinematics.hpp"
@@ -94,6 +96,21 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec_
   ReplayResult res;
   res.recording = rec.name;
   res.controller = spec_in.label;
+  // PKS_STUDY_TRACE_DIR (docs/study.md, "Tracing a trial"): one CSV per recording and
+  // controller, a row per control cycle, the study's columns with the twist; no result changes.
+  std::ofstream trace;
+  if (const char* dir = std::getenv("PKS_STUDY_TRACE_DIR")) {
+    const std::string f = std::string(dir) + "/" + rec.name + "_" + spec_in.label + ".csv";
+    trace.open(f);
+    if (!trace) throw std::runtime_error("PKS_STUDY_TRACE_DIR: cannot write " + f);
+    trace << "t";
+    for (int j = 0; j < 6; ++j) trace << ",u" << j;
+    for (int j = 0; j < 7; ++j) trace << ",q" << j;
+    for (int j = 0; j < 7; ++j) trace << ",qdot" << j;
+    for (int j = 0; j < 7; ++j) trace << ",target" << j;
+    trace << ",task_scale,manipulability,flags\n";
+    trace.precision(6);
+  }
   const double rec_dt = 1.0 / opt.record_hz;
   size_t ci = 0;
   long rk = 0;
@@ -126,7 +143,16 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec_
         std::llround(opt.budget_steps_per_s * std::min(0.25, t - last_ctl)));
     pks_study::CycleIn in{q.data(), v.data(), u.data(), u.squaredNorm() > 0.0 ? issued : t, t,
                           false, budget};
-    ctl->step(in, qdot.data(), nullptr);
+    pks_study::CycleStats st;
+    ctl->step(in, qdot.data(), &st);
+    if (trace) {
+      trace << t;
+      for (int j = 0; j < 6; ++j) trace << ',' << u(j);
+      for (int j = 0; j < 7; ++j) trace << ',' << q(j);
+      for (int j = 0; j < 7; ++j) trace << ',' << qdot(j);
+      for (int j = 0; j < 7; ++j) trace << ',' << st.target[j];
+      trace << ',' << st.task_scale << ',' << st.manipulability << ',' << st.flags << '\n';
+    }
     last_ctl = t;
     ++res.control_steps;
     ++ci;
