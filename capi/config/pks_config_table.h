@@ -91,6 +91,8 @@
   /* Counts (PKS_ERR_CONFIG_INVALID; a profile capacity: PKS_ERR_CONFIG_EXCEEDS_PROFILE) */        \
   X(PKS_CFG_INT, sns_max_iterations, "sns_max_iterations", 1, 64, PKS_CAP_NONE,                    \
     "the executor's weighted solves at most (7 joints and a 6-D twist need 2)")                    \
+  X(PKS_CFG_INT, sns_bend_steps, "sns_bend_steps", 0, 8, PKS_CAP_NONE,                             \
+    "not in SNS: a scaled twist's bent candidates (law clamped + Gauss-Newton steps); 0 off")      \
   X(PKS_CFG_INT, predikcs.rollouts_per_arm, "k", 1, 1024, PKS_CAP_ROLLOUTS,                        \
     "PrediKCS k, rollouts per arm (eq. 11)")                                                       \
   X(PKS_CFG_INT, predikcs.voo_tries, "voo_tries", 1, 64, PKS_CAP_NONE,                             \

@@ -63,9 +63,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 7
+#define PKS_VERSION_MINOR 8
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.7.0"
+#define PKS_VERSION_STRING "0.8.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -217,6 +217,11 @@ enum pks_joint_type_code {
                                                kept, by out.task_scale < 1: no saturation set
                                                of the executor (sns = 1) fitted it in the
                                                boxes, or the servo-like rules slowed or halted */
+#define PKS_FLAG_TWIST_BENT (1u << 10)      /* sns_bend_steps > 0: the executor output a bent
+                                               candidate (every joint in its box, J qdot not
+                                               along the twist; out.task_scale is the share
+                                               along it) because it followed the twist better
+                                               than the scaled one */
 
 /* CPU variants. On x86-64 the library holds its code compiled three times, for baseline x86-64
  * (SSE2), for x86-64-v3 (AVX2) and for x86-64-v4 (AVX-512), and each controller runs the widest
@@ -405,6 +410,12 @@ typedef struct pks_config_t {
                                 nullspace_within_limits' scaling; docs/algorithms.md */
   int32_t sns_max_iterations; /* weighted solves at most, 1 .. 64; default 8 (2 are needed for
                                  7 joints and a 6-D twist) */
+  int32_t sns_bend_steps;    /* not in SNS: with sns = 1, when the twist must be scaled, the law's
+                                output clamped to the boxes and sns_bend_steps - 1 Gauss-Newton
+                                steps from it are tried too, and the one that follows the
+                                (weighted) twist best is output: every joint in its box, the
+                                direction bent a little; 0 .. 8, 0 = off (every preset but
+                                PKS_PRESET_PREDIKCS); docs/algorithms.md, "The bend" */
   double plant_substep_s;    /* Euler substep of the rollout plant (PrediKCS, PrediKCT),
                                 [1e-5, predikcs.dt_s] */
   pks_clamp_t clamp;         /* PKS_CLAMP_* */

@@ -32,7 +32,8 @@ static_assert(ProfileDesktop::kMaxGoals <= PKS_MAX_GOALS && ProfileMcu::kMaxGoal
 constexpr std::uint32_t kCoreFlags = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE |
                                      PKS_FLAG_ZERO_TWIST | PKS_FLAG_NO_TARGET |
                                      PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |
-                                     PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED;
+                                     PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED |
+                                     PKS_FLAG_TWIST_BENT;
 
 // The header mirrors the core's enumerations and flags value for value.
 static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
@@ -42,7 +43,8 @@ static_assert(PKS_FLAG_SATURATED == pks::kFlagSaturated &&
                   PKS_FLAG_OUTSIDE_LIMITS == pks::kFlagOutsideLimits &&
                   PKS_FLAG_ACCEL_LIMITED == pks::kFlagAccelLimited &&
                   PKS_FLAG_NULLSPACE_SCALED == pks::kFlagNullspaceScaled &&
-                  PKS_FLAG_TWIST_SCALED == pks::kFlagTwistScaled,
+                  PKS_FLAG_TWIST_SCALED == pks::kFlagTwistScaled &&
+                  PKS_FLAG_TWIST_BENT == pks::kFlagTwistBent,
               "PKS_FLAG_* mirror pks::kFlag*");
 static_assert(PKS_ALGORITHM_MIN_NORM == static_cast<int>(pks::Algorithm::kMinNorm) &&
                   PKS_ALGORITHM_DAMPED == static_cast<int>(pks::Algorithm::kDamped) &&
@@ -280,6 +282,7 @@ pks::Params to_params(const pks_config_t& c) {
   p.nullspace_within_limits = c.nullspace_within_limits != 0;
   p.sns = c.sns != 0;
   p.sns_max_iterations = c.sns_max_iterations;
+  p.sns_bend_steps = c.sns_bend_steps;
   p.servo_cond_slowdown = c.servo_cond_slowdown;
   p.servo_cond_halt = c.servo_cond_halt;
   p.servo_limit_margin = c.servo_limit_margin_rad;
@@ -338,6 +341,7 @@ void from_params(const pks::Params& p, pks_config_t* c) {
   c->nullspace_within_limits = p.nullspace_within_limits ? 1 : 0;
   c->sns = p.sns ? 1 : 0;
   c->sns_max_iterations = p.sns_max_iterations;
+  c->sns_bend_steps = p.sns_bend_steps;
   c->servo_cond_slowdown = p.servo_cond_slowdown;
   c->servo_cond_halt = p.servo_cond_halt;
   c->servo_limit_margin_rad = p.servo_limit_margin;

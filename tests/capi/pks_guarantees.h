@@ -24,7 +24,8 @@ typedef struct pks_checker_t {
 #define PKS_KNOWN_FLAGS                                                                 \
   (PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE | PKS_FLAG_ZERO_TWIST | \
    PKS_FLAG_NO_TARGET | PKS_FLAG_OUTSIDE_LIMITS | PKS_FLAG_ACCEL_LIMITED |              \
-   PKS_FLAG_DEADLINE_OVERRUN | PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED)
+   PKS_FLAG_DEADLINE_OVERRUN | PKS_FLAG_NULLSPACE_SCALED | PKS_FLAG_TWIST_SCALED |   \
+   PKS_FLAG_TWIST_BENT)
 
 /* Returns 0 on success (the controller's robot info could be read). */
 static inline int pks_checker_begin(pks_checker_t* k, const pks_controller_t* ctl,

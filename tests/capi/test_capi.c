@@ -352,6 +352,8 @@ static void test_init_errors(void** s) {
 static void m_sns2(pks_config_t* c) { c->sns = 2; }
 static void m_sns_iter0(pks_config_t* c) { c->sns_max_iterations = 0; }
 static void m_sns_iter65(pks_config_t* c) { c->sns_max_iterations = 65; }
+static void m_bend_neg(pks_config_t* c) { c->sns_bend_steps = -1; }
+static void m_bend9(pks_config_t* c) { c->sns_bend_steps = 9; }
 static void m_servo_nan(pks_config_t* c) { c->servo_cond_halt = NAN; }
 static void m_servo_margin_inf(pks_config_t* c) { c->servo_limit_margin_rad = INFINITY; }
 static void m_servo_one(pks_config_t* c) { c->servo_cond_halt = 30.0; }
@@ -406,6 +408,8 @@ static void test_executor_config(void** s) {
   assert_int_equal(init_with(m_sns2), PKS_ERR_BAD_ENUM);
   assert_int_equal(init_with(m_sns_iter0), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_sns_iter65), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_bend_neg), PKS_ERR_CONFIG_INVALID);
+  assert_int_equal(init_with(m_bend9), PKS_ERR_CONFIG_INVALID);
   assert_int_equal(init_with(m_servo_nan), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_servo_margin_inf), PKS_ERR_NOT_FINITE);
   assert_int_equal(init_with(m_servo_one), PKS_ERR_CONFIG_INVALID);
@@ -422,6 +426,7 @@ static void test_executor_config(void** s) {
     assert_int_equal(cfg.predikcs.rollout_executor, p == PKS_PRESET_PREDIKCS);
     assert_true((cfg.predikcs.law_damping > 0.0) == (p == PKS_PRESET_PREDIKCS));
     assert_true((cfg.predikcs.law_angular_weight != 1.0) == (p == PKS_PRESET_PREDIKCS));
+    assert_true((cfg.sns_bend_steps != 0) == (p == PKS_PRESET_PREDIKCS));
     assert_true((cfg.predikcs.best_confidence > 0.0) == (p == PKS_PRESET_PREDIKCS));
     assert_int_equal(cfg.predikcs.reserved1, 0);
     assert_true((cfg.servo_cond_halt > 0.0) == (p == PKS_PRESET_SERVO_LIKE));

@@ -38,7 +38,9 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
                                 kFlagAccelLimited | kFlagOutsideLimits;
   if (out.flags & unclean) return 0.0;
   if (c.params().sns) {
-    if (out.task_scale < 1.0 || (out.flags & (kFlagTwistScaled | kFlagNullspaceScaled))) return 0.0;
+    if (out.task_scale < 1.0 ||
+        (out.flags & (kFlagTwistScaled | kFlagTwistBent | kFlagNullspaceScaled)))
+      return 0.0;
     const double T = c.params().period_s, dv = c.params().accel_limit * T, m = 1e-9;
     for (int j = 0; j < N; ++j) {
       const double v = out.qdot(j);

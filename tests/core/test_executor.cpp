@@ -260,6 +260,84 @@ static void test_executor_properties(void** s) {
   assert_true(scaled > g_cases / 20 && full > g_cases / 20);  // both branches exercised
 }
 
+// The bend (Params::sns_bend_steps, bend_toward_twist): on random cycles whose acceleration
+// boxes bind (the arm at rest or moving, 0.01-0.1 s of a 4 rad/s^2 limit), undamped and damped,
+// with and without a nullspace term, execute_in_boxes with 1 and 3 bend steps against 0:
+// without a scaled twist the output is the same bits; with one, every joint stays in its box
+// (joint_box: the safety box within the acceleration box), the twist error |J qdot - u| is never
+// larger than that of SNS's output as the drive realizes it (clamped to those boxes) and is
+// smaller in some of the cases (else the bend would do nothing),
+// and the reported scale is in [0, 1].
+static void test_executor_bend(void** s) {
+  (void)s;
+  const std::uint64_t seed = 2026122301;
+  const RobotModel* m = fetch();
+  Gen g(seed);
+  static ExecutorScratch<N> sc;
+  long scaled = 0, bent[2] = {0, 0};
+  double gain[2] = {0.0, 0.0}, worst_box = 0.0;
+  const long cases = g_cases / 4;
+  for (long i = 0; i < cases; ++i) {
+    Vec q = g.q_within_limits();
+    for (int k = 0; k < 1000 && manipulability<N>(jacobian_at(q)) < 0.01; ++k) q = g.q_within_limits();
+    const double damping2 = (i % 3) == 0 ? 0.0025 : 0.0;
+    PseudoInverse<N> P;
+    assert_true(P.factor(jacobian_at(q), damping2));
+    const Vec6 u = g.twist() * g.u(0.5, 4.0);
+    const double dv = 4.0 * g.u(0.01, 0.1);
+    Vec last = Vec::Zero();
+    if (i % 2) for (int j = 0; j < N; ++j) last(j) = g.u(-0.5, 0.5) * m->velocity[j];
+    double slo[N], shi[N];
+    for (int j = 0; j < N; ++j) {
+      shi[j] = m->velocity[j];
+      slo[j] = -m->velocity[j];
+    }
+    Vec z = Vec::Zero();
+    if (i % 4 >= 2) for (int j = 0; j < N; ++j) z(j) = g.u(-0.3, 0.3);
+    const Vec task = P.solve(u), null = P.project_nullspace(z);
+    Vec q0, qb;
+    const ExecutorResult r0 = execute_in_boxes<N>(P, u, task, null, slo, shi, last, dv, 8, 0, &sc, &q0);
+    // SNS's output as the drive realizes it (its clamp to the joint boxes: the same vector
+    // unless the boxes were widened to reach 0), which is what the bend compares against.
+    Vec q0r = q0;
+    clamp_to_joint_boxes<N>(slo, shi, last, dv, &q0r);
+    const double e0 = (P.jacobian() * q0r - u).norm();
+    const int steps[2] = {1, 3};
+    for (int b = 0; b < 2; ++b) {
+      const ExecutorResult rb =
+          execute_in_boxes<N>(P, u, task, null, slo, shi, last, dv, 8, steps[b], &sc, &qb);
+      assert_true(rb.scale >= 0.0 && rb.scale <= 1.0);
+      if (r0.scale == 1.0) {
+        assert_true(qb == q0);  // nothing to bend: the same bits
+        continue;
+      }
+      Vec qbr = qb;  // (a bent output is inside the boxes already: the same vector)
+      clamp_to_joint_boxes<N>(slo, shi, last, dv, &qbr);
+      const double eb = (P.jacobian() * qbr - u).norm();
+      assert_true(eb <= e0);
+      if (qb != q0) {
+        ++bent[b];
+        gain[b] += (e0 - eb) / e0;
+        for (int j = 0; j < N; ++j) {
+          double lo, hi;
+          joint_box(slo[j], shi[j], last(j), dv, &lo, &hi);
+          assert_true(std::isfinite(qb(j)));
+          worst_box = std::max(worst_box, std::max(qb(j) - hi, lo - qb(j)));
+          assert_true(qb(j) >= lo && qb(j) <= hi);
+        }
+      }
+    }
+    if (r0.scale < 1.0) ++scaled;
+  }
+  std::printf("bend: %ld cases, seed %llu; twist scaled in %ld; bent with 1 step %ld (mean error "
+              "-%.0f%%), with 3 steps %ld (-%.0f%%)\n", cases,
+              static_cast<unsigned long long>(seed), scaled, bent[0],
+              bent[0] ? 100.0 * gain[0] / static_cast<double>(bent[0]) : 0.0, bent[1],
+              bent[1] ? 100.0 * gain[1] / static_cast<double>(bent[1]) : 0.0);
+  assert_true(scaled > cases / 10);
+  assert_true(bent[0] > scaled / 10 && bent[1] >= bent[0]);  // (23% and 31% at this seed)
+}
+
 // With a nullspace term: the task is kept exactly (the term lives in the free joints' nullspace)
 // and the boxes hold; with damping, the boxes hold.
 static void test_executor_nullspace_and_damping(void** s) {
@@ -517,6 +595,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_task1_trap),
       cmocka_unit_test(test_executor_properties),
       cmocka_unit_test(test_executor_nullspace_and_damping),
+      cmocka_unit_test(test_executor_bend),
       cmocka_unit_test(test_controller_min_norm_sns),
       cmocka_unit_test(test_controller_damped_sns),
       cmocka_unit_test(test_controller_servo_like),

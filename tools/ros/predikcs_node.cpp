@@ -726,8 +726,9 @@ void Node::publish_diagnostics(const ros::Time& now, uint32_t flags, pks_status_
   kv("status", std::to_string(st));
   kv("flags", std::to_string(flags));
   const char* names[] = {"saturated", "near_singular", "stale", "zero_twist", "no_target", "outside_limits",
-                         "accel_limited", "deadline_overrun", "nullspace_scaled"};
-  for (int b = 0; b < 9; ++b) kv(std::string("flag_") + names[b], (flags >> b) & 1u ? "1" : "0");
+                         "accel_limited", "deadline_overrun", "nullspace_scaled", "twist_scaled",
+                         "twist_bent"};
+  for (int b = 0; b < 11; ++b) kv(std::string("flag_") + names[b], (flags >> b) & 1u ? "1" : "0");
   kv("cycles", u(cycles_));
   kv("steps", u(d.steps));
   kv("rejected_calls", u(d.rejected_calls));

@@ -43,6 +43,7 @@ enum : std::uint32_t {
   // Bit 7 is the C ABI's PKS_FLAG_DEADLINE_OVERRUN (the C layer's own); the core never sets it.
   kFlagNullspaceScaled = 1u << 8,  // the nullspace term was shortened to stay within limits
   kFlagTwistScaled = 1u << 9,      // the executor (or the servo-like rules) scaled the twist down
+  kFlagTwistBent = 1u << 10,       // the executor's bend (sns_bend_steps) left the twist's direction
 };
 
 // A budget: at most `steps` search units, and, when a clock is given, until `deadline_ns`.
@@ -349,9 +350,11 @@ class Controller {
                  const Vec& null, StepOutput<N>* out, Vec* qdot) {
     const ExecutorResult r =
         execute_in_boxes<N>(ev.P, u, task, null, box.lo, box.hi, last_qdot_,
-                            p_.accel_limit * p_.period_s, p_.sns_max_iterations, &exec_, qdot);
+                            p_.accel_limit * p_.period_s, p_.sns_max_iterations, p_.sns_bend_steps,
+                            &exec_, qdot);
     out->task_scale = r.scale;
     if (r.scale < 1.0) out->flags |= kFlagTwistScaled;
+    if (r.bent) out->flags |= kFlagTwistBent;
     if (r.null_scale < 1.0) out->flags |= kFlagNullspaceScaled;
     return r.null_scale;
   }

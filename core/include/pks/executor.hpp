@@ -68,6 +68,7 @@ struct ExecutorResult {
   int saturated = 0;        // joints held at a bound in the output
   int factorizations = 0;   // weighted solves made (cost)
   bool feasible = true;     // false: no scale s >= 0 fits the boxes (the caller falls back)
+  bool bent = false;        // bend_toward_twist chose a bent candidate (J qdot not along u)
 };
 
 template <int N>
@@ -77,6 +78,8 @@ struct ExecutorScratch {
   // execute_in_boxes's second attempt (in the state, not on the stack: docs/embedded.md).
   double shifted_lo[N], shifted_hi[N];
   VecN<N> alt;
+  VecN<N> bend, bend_best;  // bend_toward_twist's candidates and their J x
+  Vec6 bend_J, bend_J_best;
 };
 
 namespace executor_detail {
@@ -401,28 +404,95 @@ void safety_box(const Chain<N>& chain, const VecN<N>& q, int j, double period, d
     *lo = std::nextafter(*lo, 0.0);
 }
 
+// Joint j's box for one cycle: its safety box [safe_lo, safe_hi] intersected with the
+// acceleration box last +- dv, or the safety box alone where that is empty.
+[[gnu::always_inline]] inline void joint_box(double safe_lo, double safe_hi, double last, double dv,
+                                             double* lo, double* hi) {
+  const double alo = last - dv, ahi = last + dv;
+  *lo = safe_lo > alo ? safe_lo : alo;
+  *hi = safe_hi < ahi ? safe_hi : ahi;
+  if (!(*lo <= *hi)) {
+    *lo = safe_lo;
+    *hi = safe_hi;
+  }
+}
+
+// x clamped joint by joint to joint_box. O(N).
+template <int N>
+void clamp_to_joint_boxes(const double* safe_lo, const double* safe_hi, const VecN<N>& last,
+                          double dv, VecN<N>* x) {
+  for (int j = 0; j < N; ++j) {  // bound: N joints
+    double lo, hi;
+    joint_box(safe_lo[j], safe_hi[j], last(j), dv, &lo, &hi);
+    (*x)(j) = (*x)(j) > hi ? hi : ((*x)(j) < lo ? lo : (*x)(j));
+  }
+}
+
+// The bend (Params::sns_bend_steps > 0; not in SNS): when the executor had to scale the twist,
+// the law's output `law` clamped joint by joint to the cycle's boxes (joint_box), and
+// steps - 1 Gauss-Newton steps from it (x + P.solve(u - J x), each clamped), are candidates
+// beside the executor's qdot; qdot becomes the one whose J qdot is nearest u (P's J and u as
+// the law has them: weighted when the law is), every vector judged as the drive realizes it
+// (clamped to the boxes). A candidate keeps every joint in its box but not the twist's
+// direction: in the short transients where the acceleration boxes bind, a direction bent a
+// little follows the twist better than the whole twist scaled down (docs/algorithms.md, "The
+// bend"). When one is chosen, r->bent is set and r->scale becomes the share of u along J qdot,
+// in [0, 1]. Cost: steps + 1 clamps, steps + 1 products J x and steps - 1 solves.
+template <int N>
+void bend_toward_twist(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& law,
+                       const double* safe_lo, const double* safe_hi, const VecN<N>& last,
+                       double dv, int steps, ExecutorScratch<N>* scratch, VecN<N>* qdot,
+                       ExecutorResult* r) {
+  const Jacobian<N>& J = P.jacobian();
+  VecN<N>& c = scratch->bend;
+  VecN<N>& best = scratch->bend_best;
+  // Every vector is judged by what the drive makes of it within the period: its clamp to the
+  // joint boxes (qdot itself, unless the boxes were widened to reach 0).
+  Vec6& Jc = scratch->bend_J;
+  Vec6& Jbest = scratch->bend_J_best;
+  c = *qdot;
+  clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
+  jacobian_times<N, double>(J.data(), c.data(), Jc.data());
+  double e_best = (Jc - u).squaredNorm();
+  bool bent = false;
+  c = law;
+  for (int k = 0; k < steps; ++k) {  // bound: steps (Params: at most 8)
+    if (k > 0) c += P.solve(u - Jc);  // (Jc: the last candidate's)
+    clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
+    jacobian_times<N, double>(J.data(), c.data(), Jc.data());
+    const double e = (Jc - u).squaredNorm();
+    if (e < e_best) {
+      e_best = e;
+      best = c;
+      Jbest = Jc;
+      bent = true;
+    }
+  }
+  if (!bent) return;
+  *qdot = best;
+  r->bent = true;
+  const double uu = u.squaredNorm();
+  const double along = uu > 0.0 ? Jbest.dot(u) / uu : 1.0;
+  r->scale = along < 0.0 ? 0.0 : (along > 1.0 ? 1.0 : along);
+}
+
 // The executor on a law's task part J^+ u and nullspace part, within each joint's safety box
 // [safe_lo, safe_hi] intersected with the acceleration box last +- dv (the safety box alone
 // for a joint where that is empty; each widened to reach 0 when no scale fits them). P is the
 // factorization the task part used (its damping is the law's). Always returns a feasible
 // result inside the safety boxes. The fast path (Controller::execute) and the rollouts that
-// step the executor (PrediKCS::step_once) call this one definition.
-// Cost: at most two sns_execute calls.
+// step the executor (PrediKCS::step_once) call this one definition. bend_steps > 0: then
+// bend_toward_twist when the twist was scaled.
+// Cost: at most three sns_execute calls (and the bend's).
 template <int N>
 ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& task,
                                 const VecN<N>& null, const double* safe_lo,
                                 const double* safe_hi, const VecN<N>& last, double dv,
-                                int max_iterations, ExecutorScratch<N>* scratch, VecN<N>* qdot) {
+                                int max_iterations, int bend_steps, ExecutorScratch<N>* scratch,
+                                VecN<N>* qdot) {
   double lo[N], hi[N];
-  for (int j = 0; j < N; ++j) {  // bound: N joints
-    const double alo = last(j) - dv, ahi = last(j) + dv;
-    lo[j] = safe_lo[j] > alo ? safe_lo[j] : alo;
-    hi[j] = safe_hi[j] < ahi ? safe_hi[j] : ahi;
-    if (!(lo[j] <= hi[j])) {
-      lo[j] = safe_lo[j];
-      hi[j] = safe_hi[j];
-    }
-  }
+  for (int j = 0; j < N; ++j)  // bound: N joints
+    joint_box(safe_lo[j], safe_hi[j], last(j), dv, &lo[j], &hi[j]);
   // No scale of the law's own task part fits the acceleration boxes (the arm moves too fast to
   // follow the twist at any scale, or to stop, within one period): go to the widened boxes
   // below at once, rather than after a run that saturates joints in boxes it cannot meet.
@@ -464,10 +534,10 @@ ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const 
     double* sl = scratch->shifted_lo;
     double* sh = scratch->shifted_hi;
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      const double alo = last(j) - dv, ahi = last(j) + dv;
-      const double l = safe_lo[j] > alo ? safe_lo[j] : alo, h = safe_hi[j] < ahi ? safe_hi[j] : ahi;
-      sl[j] = (l <= h ? l : safe_lo[j]) - null(j);
-      sh[j] = (l <= h ? h : safe_hi[j]) - null(j);
+      double l, h;
+      joint_box(safe_lo[j], safe_hi[j], last(j), dv, &l, &h);
+      sl[j] = l - null(j);
+      sh[j] = h - null(j);
     }
     VecN<N>& q2 = scratch->alt;
     ExecutorResult r2 =
@@ -483,6 +553,11 @@ ExecutorResult execute_in_boxes(const PseudoInverse<N>& P, const Vec6& u, const 
         r = r2;
       }
     }
+  }
+  if (bend_steps > 0 && r.scale < 1.0) {
+    VecN<N>& law = scratch->alt;  // (free again: the attempt above is done with it)
+    law = task + null;
+    bend_toward_twist<N>(P, u, law, safe_lo, safe_hi, last, dv, bend_steps, scratch, qdot, &r);
   }
   return r;
 }

@@ -100,6 +100,10 @@ struct Params {
   // clamps no-ops. Off in the paper's presets (their output stays the paper's clamp).
   bool sns = false;
   int sns_max_iterations = 8;  // factorizations at most (the executor needs N - 5 = 2 for N = 7)
+  // Not in SNS: when the executor scales the twist, also try the law's output clamped to the
+  // boxes and sns_bend_steps - 1 Gauss-Newton steps from it, and keep whichever follows the
+  // (weighted) twist best (pks/executor.hpp, bend_toward_twist). 0 = off, at most 8.
+  int sns_bend_steps = 0;
   // MoveIt Servo's documented singularity and joint-limit handling (off when 0): the output is
   // scaled by 1 - (kappa - slowdown) / (halt - slowdown) while the condition number kappa of J
   // is between the thresholds and the motion goes toward the singularity, zero above halt; and
@@ -256,6 +260,9 @@ inline Params preset_params(Preset p) {
       // The twist's angular rows weighted as eq. 22 weighs them against the linear ones (1/2.67;
       // chosen on the six training runs, 2026-12-23: docs/study.md, "The law weighted as eq. 22").
       out.law_angular_weight = 0.375;
+      // A scaled twist's bent candidate (the law clamped to the boxes; chosen on the six training
+      // runs, 2026-12-23: docs/study.md, "The bend").
+      out.sns_bend_steps = 1;
       out.op_model = OperatorModelKind::kGamepad;
       out.pull_speed_max = 0.25;
       out.pull_accel_share = 0.1;

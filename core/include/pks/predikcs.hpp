@@ -741,7 +741,8 @@ class PrediKCS {
     for (int j = 0; j < N; ++j)  // bound: N joints
       safety_box<N>(*chain_, q, j, p_.dt, &law_.lo[j], &law_.hi[j], &outside);
     (void)execute_in_boxes<N>(cur.P, u, law_.task, law_.null, law_.lo, law_.hi, v,
-                              p_.accel_limit * p_.dt, p_.sns_max_iterations, &exec_, &law_.qdot);
+                              p_.accel_limit * p_.dt, p_.sns_max_iterations, p_.sns_bend_steps, &exec_,
+                              &law_.qdot);
     return law_.qdot;
   }
 
