@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
@@ -99,18 +98,7 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec_
   // PKS_STUDY_TRACE_DIR (docs/study.md, "Tracing a trial"): one CSV per recording and
   // controller, a row per control cycle, the study's columns with the twist; no result changes.
   std::ofstream trace;
-  if (const char* dir = std::getenv("PKS_STUDY_TRACE_DIR")) {
-    const std::string f = std::string(dir) + "/" + rec.name + "_" + spec_in.label + ".csv";
-    trace.open(f);
-    if (!trace) throw std::runtime_error("PKS_STUDY_TRACE_DIR: cannot write " + f);
-    trace << "t";
-    for (int j = 0; j < 6; ++j) trace << ",u" << j;
-    for (int j = 0; j < 7; ++j) trace << ",q" << j;
-    for (int j = 0; j < 7; ++j) trace << ",qdot" << j;
-    for (int j = 0; j < 7; ++j) trace << ",target" << j;
-    trace << ",task_scale,manipulability,flags\n";
-    trace.precision(6);
-  }
+  pks_study::open_trace(rec.name + "_" + spec_in.label, "t,u0,u1,u2,u3,u4,u5", &trace);
   const double rec_dt = 1.0 / opt.record_hz;
   size_t ci = 0;
   long rk = 0;
@@ -148,10 +136,7 @@ ReplayResult replay(const Recording& rec, const pks_study::ControllerSpec& spec_
     if (trace) {
       trace << t;
       for (int j = 0; j < 6; ++j) trace << ',' << u(j);
-      for (int j = 0; j < 7; ++j) trace << ',' << q(j);
-      for (int j = 0; j < 7; ++j) trace << ',' << qdot(j);
-      for (int j = 0; j < 7; ++j) trace << ',' << st.target[j];
-      trace << ',' << st.task_scale << ',' << st.manipulability << ',' << st.flags << '\n';
+      pks_study::trace_row(trace, q.data(), qdot.data(), st);
     }
     last_ctl = t;
     ++res.control_steps;

@@ -33,6 +33,27 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+void open_trace(const std::string& name, const std::string& lead, std::ofstream* out) {
+  const char* dir = std::getenv("PKS_STUDY_TRACE_DIR");
+  if (dir == nullptr) return;
+  const std::string f = std::string(dir) + "/" + name + ".csv";
+  out->open(f);
+  if (!*out) throw std::runtime_error("PKS_STUDY_TRACE_DIR: cannot write " + f);
+  *out << lead;
+  for (int j = 0; j < 7; ++j) *out << ",q" << j;
+  for (int j = 0; j < 7; ++j) *out << ",qdot" << j;
+  for (int j = 0; j < 7; ++j) *out << ",target" << j;
+  *out << ",task_scale,manipulability,flags\n";
+  out->precision(6);
+}
+
+void trace_row(std::ostream& out, const double* q, const double* qdot, const CycleStats& st) {
+  for (int j = 0; j < 7; ++j) out << ',' << q[j];
+  for (int j = 0; j < 7; ++j) out << ',' << qdot[j];
+  for (int j = 0; j < 7; ++j) out << ',' << st.target[j];
+  out << ',' << st.task_scale << ',' << st.manipulability << ',' << st.flags << '\n';
+}
+
 AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task,
                           const ControllerSpec& spec, std::uint64_t seed, int participant,
                           int attempt) {
@@ -64,18 +85,9 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
   // PKS_STUDY_TRACE_DIR (docs/study.md, "Tracing a trial"): one CSV per attempt, a row per
   // control cycle, for looking at what a controller did; it changes no result.
   std::ofstream trace;
-  if (const char* dir = std::getenv("PKS_STUDY_TRACE_DIR")) {
-    const std::string f = std::string(dir) + "/p" + std::to_string(participant) + "_" +
-                          sc.tasks[task].name + "_" + spec.label + "_a" + std::to_string(attempt) + ".csv";
-    trace.open(f);
-    if (!trace) throw std::runtime_error("PKS_STUDY_TRACE_DIR: cannot write " + f);
-    trace << "t,phase";
-    for (int j = 0; j < 7; ++j) trace << ",q" << j;
-    for (int j = 0; j < 7; ++j) trace << ",qdot" << j;
-    for (int j = 0; j < 7; ++j) trace << ",target" << j;
-    trace << ",task_scale,manipulability,flags\n";
-    trace.precision(6);
-  }
+  open_trace("p" + std::to_string(participant) + "_" + sc.tasks[task].name + "_" + spec.label +
+                 "_a" + std::to_string(attempt),
+             "t,phase", &trace);
   AttemptResult res;
   const long max_ticks = static_cast<long>(std::ceil(
       (sc.portion_timeout_s * static_cast<double>(sc.tasks[task].portions.size()) + 1.0) * sc.plant_hz));
@@ -91,10 +103,7 @@ AttemptResult run_attempt(const Scenario& sc, const OperatorParams& op, int task
     loop.control(ctl.get(), &st);
     if (trace) {
       trace << loop.time() << ',' << loop.oper().phase_name();
-      for (int j = 0; j < 7; ++j) trace << ',' << loop.q()(j);
-      for (int j = 0; j < 7; ++j) trace << ',' << loop.qdot()(j);
-      for (int j = 0; j < 7; ++j) trace << ',' << st.target[j];
-      trace << ',' << st.task_scale << ',' << st.manipulability << ',' << st.flags << '\n';
+      trace_row(trace, loop.q().data(), loop.qdot().data(), st);
     }
     res.search_units += st.search_units;
     ++res.cycles;

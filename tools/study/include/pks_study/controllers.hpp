@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,14 @@ struct CycleStats {
   double task_scale = 1.0;           // share of the twist executed (core controllers)
   double manipulability = 0.0;       // at q (core controllers; 0 for the others)
 };
+
+// PKS_STUDY_TRACE_DIR (docs/study.md, "Tracing a trial"): when set, opens DIR/<name>.csv and
+// writes its header, `lead` (the caller's first columns) then q, qdot, target, task_scale,
+// manipulability and flags; when not, leaves *out closed. Throws std::runtime_error when the
+// file cannot be written. pks-study and pks-replay write their traces with these two.
+void open_trace(const std::string& name, const std::string& lead, std::ofstream* out);
+// One row's columns after the caller's lead, and the line's end.
+void trace_row(std::ostream& out, const double* q, const double* qdot, const CycleStats& st);
 
 class TwistController {
  public:
