@@ -264,7 +264,8 @@ static void test_executor_properties(void** s) {
 // boxes bind (the arm at rest or moving, 0.01-0.1 s of a 4 rad/s^2 limit), undamped and damped,
 // with and without a nullspace term, execute_in_boxes with 1 and 3 bend steps against 0:
 // without a scaled twist the output is the same bits; with one, every joint stays in its box
-// (joint_box: the safety box within the acceleration box), the twist error |J qdot - u| is never
+// (joint_box: the safety box within the acceleration box) and none at a bound of its safety
+// box (only the acceleration boxes bend the twist), the twist error |J qdot - u| is never
 // larger than that of SNS's output as the drive realizes it (clamped to those boxes) and is
 // smaller in some of the cases (else the bend would do nothing),
 // and the reported scale is in [0, 1].
@@ -288,9 +289,10 @@ static void test_executor_bend(void** s) {
     Vec last = Vec::Zero();
     if (i % 2) for (int j = 0; j < N; ++j) last(j) = g.u(-0.5, 0.5) * m->velocity[j];
     double slo[N], shi[N];
-    for (int j = 0; j < N; ++j) {
-      shi[j] = m->velocity[j];
-      slo[j] = -m->velocity[j];
+    for (int j = 0; j < N; ++j) {  // velocity limits, narrowed in a fifth of the cases
+      const double v = m->velocity[j] * ((i % 5) == 4 ? g.u(0.02, 0.3) : 1.0);
+      shi[j] = std::max(v, std::fabs(last(j)));
+      slo[j] = -shi[j];
     }
     Vec z = Vec::Zero();
     if (i % 4 >= 2) for (int j = 0; j < N; ++j) z(j) = g.u(-0.3, 0.3);
@@ -324,6 +326,8 @@ static void test_executor_bend(void** s) {
           assert_true(std::isfinite(qb(j)));
           worst_box = std::max(worst_box, std::max(qb(j) - hi, lo - qb(j)));
           assert_true(qb(j) >= lo && qb(j) <= hi);
+          // Only the acceleration boxes bend: no joint held at a velocity limit.
+          assert_false((qb(j) == hi && hi == shi[j]) || (qb(j) == lo && lo == slo[j]));
         }
       }
     }
@@ -335,7 +339,7 @@ static void test_executor_bend(void** s) {
               bent[0] ? 100.0 * gain[0] / static_cast<double>(bent[0]) : 0.0, bent[1],
               bent[1] ? 100.0 * gain[1] / static_cast<double>(bent[1]) : 0.0);
   assert_true(scaled > cases / 10);
-  assert_true(bent[0] > scaled / 10 && bent[1] >= bent[0]);  // (23% and 31% at this seed)
+  assert_true(bent[0] > scaled / 10 && bent[1] >= bent[0]);  // (20% and 27% at this seed)
 }
 
 // With a nullspace term: the task is kept exactly (the term lives in the free joints' nullspace)

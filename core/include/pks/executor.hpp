@@ -417,21 +417,31 @@ void safety_box(const Chain<N>& chain, const VecN<N>& q, int j, double period, d
   }
 }
 
-// x clamped joint by joint to joint_box. O(N).
+// x clamped joint by joint to joint_box; returns whether some joint is held at a bound of its
+// safety box (a velocity or position limit, not only the acceleration box). O(N).
 template <int N>
-void clamp_to_joint_boxes(const double* safe_lo, const double* safe_hi, const VecN<N>& last,
+bool clamp_to_joint_boxes(const double* safe_lo, const double* safe_hi, const VecN<N>& last,
                           double dv, VecN<N>* x) {
+  bool at_safety = false;
   for (int j = 0; j < N; ++j) {  // bound: N joints
     double lo, hi;
     joint_box(safe_lo[j], safe_hi[j], last(j), dv, &lo, &hi);
-    (*x)(j) = (*x)(j) > hi ? hi : ((*x)(j) < lo ? lo : (*x)(j));
+    if ((*x)(j) >= hi) {
+      (*x)(j) = hi;
+      at_safety = at_safety || hi == safe_hi[j];
+    } else if ((*x)(j) <= lo) {
+      (*x)(j) = lo;
+      at_safety = at_safety || lo == safe_lo[j];
+    }
   }
+  return at_safety;
 }
 
 // The bend (Params::sns_bend_steps > 0; not in SNS): when the executor had to scale the twist,
 // the law's output `law` clamped joint by joint to the cycle's boxes (joint_box), and
 // steps - 1 Gauss-Newton steps from it (x + P.solve(u - J x), each clamped), are candidates
-// beside the executor's qdot; qdot becomes the one whose J qdot is nearest u (P's J and u as
+// beside the executor's qdot, each only if no joint of it is held at a bound of its safety box
+// (only the acceleration boxes bend the twist); qdot becomes the one whose J qdot is nearest u (P's J and u as
 // the law has them: weighted when the law is), every vector judged as the drive realizes it
 // (clamped to the boxes). A candidate keeps every joint in its box but not the twist's
 // direction: in the short transients where the acceleration boxes bind, a direction bent a
@@ -451,17 +461,19 @@ void bend_toward_twist(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& 
   Vec6& Jc = scratch->bend_J;
   Vec6& Jbest = scratch->bend_J_best;
   c = *qdot;
-  clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
+  (void)clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
   jacobian_times<N, double>(J.data(), c.data(), Jc.data());
   double e_best = (Jc - u).squaredNorm();
   bool bent = false;
   c = law;
   for (int k = 0; k < steps; ++k) {  // bound: steps (Params: at most 8)
     if (k > 0) c += P.solve(u - Jc);  // (Jc: the last candidate's)
-    clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
+    const bool at_safety = clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
     jacobian_times<N, double>(J.data(), c.data(), Jc.data());
     const double e = (Jc - u).squaredNorm();
-    if (e < e_best) {
+    // Only acceleration transients are bent: at a velocity or position limit SNS's direction
+    // is the point (a clamped joint's share of the motion would go elsewhere).
+    if (!at_safety && e < e_best) {
       e_best = e;
       best = c;
       Jbest = Jc;
