@@ -441,9 +441,9 @@ bool clamp_to_joint_boxes(const double* safe_lo, const double* safe_hi, const Ve
 // the law's output `law` clamped joint by joint to the cycle's boxes (joint_box), and
 // steps - 1 Gauss-Newton steps from it (x + P.solve(u - J x), each clamped), are candidates
 // beside the executor's qdot, each only if no joint of it is held at a bound of its safety box
-// (only the acceleration boxes bend the twist); qdot becomes the one whose J qdot is nearest u (P's J and u as
-// the law has them: weighted when the law is), every vector judged as the drive realizes it
-// (clamped to the boxes). A candidate keeps every joint in its box but not the twist's
+// (only the acceleration boxes bend the twist); qdot becomes the one whose J qdot is nearest
+// u (P's J and u as the law has them: weighted when the law is), every vector judged as the
+// drive realizes it (clamped to the boxes). A candidate keeps every joint in its box but not the twist's
 // direction: in the short transients where the acceleration boxes bind, a direction bent a
 // little follows the twist better than the whole twist scaled down (docs/algorithms.md, "The
 // bend"). When one is chosen, r->bent is set and r->scale becomes the share of u along J qdot,
@@ -456,10 +456,10 @@ void bend_toward_twist(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& 
   const Jacobian<N>& J = P.jacobian();
   VecN<N>& c = scratch->bend;
   VecN<N>& best = scratch->bend_best;
-  // Every vector is judged by what the drive makes of it within the period: its clamp to the
-  // joint boxes (qdot itself, unless the boxes were widened to reach 0).
   Vec6& Jc = scratch->bend_J;
   Vec6& Jbest = scratch->bend_J_best;
+  // Every vector is judged by what the drive makes of it within the period: its clamp to the
+  // joint boxes (qdot itself, unless the boxes were widened to reach 0).
   c = *qdot;
   (void)clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
   jacobian_times<N, double>(J.data(), c.data(), Jc.data());
