@@ -301,8 +301,17 @@ static void test_executor_bend(void** s) {
     const ExecutorResult r0 = execute_in_boxes<N>(P, u, task, null, slo, shi, last, dv, 8, 0, &sc, &q0);
     // SNS's output as the drive realizes it (its clamp to the joint boxes: the same vector
     // unless the boxes were widened to reach 0), which is what the bend compares against.
-    Vec q0r = q0;
-    clamp_to_joint_boxes<N>(slo, shi, last, dv, &q0r);
+    // (The box written here, not the core's joint_box: the acceleration box within the
+    // velocity limit, or the limit alone where they do not meet.)
+    auto realize = [&](Vec x) {
+      for (int j = 0; j < N; ++j) {
+        double lo = std::max(slo[j], last(j) - dv), hi = std::min(shi[j], last(j) + dv);
+        if (!(lo <= hi)) lo = slo[j], hi = shi[j];
+        x(j) = std::min(hi, std::max(lo, x(j)));
+      }
+      return x;
+    };
+    const Vec q0r = realize(q0);
     const double e0 = (P.jacobian() * q0r - u).norm();
     const int steps[2] = {1, 3};
     for (int b = 0; b < 2; ++b) {
@@ -313,16 +322,15 @@ static void test_executor_bend(void** s) {
         assert_true(qb == q0);  // nothing to bend: the same bits
         continue;
       }
-      Vec qbr = qb;  // (a bent output is inside the boxes already: the same vector)
-      clamp_to_joint_boxes<N>(slo, shi, last, dv, &qbr);
+      const Vec qbr = realize(qb);  // (a bent output is inside the boxes already: the same)
       const double eb = (P.jacobian() * qbr - u).norm();
       assert_true(eb <= e0);
       if (qb != q0) {
         ++bent[b];
         gain[b] += (e0 - eb) / e0;
         for (int j = 0; j < N; ++j) {
-          double lo, hi;
-          joint_box(slo[j], shi[j], last(j), dv, &lo, &hi);
+          double lo = std::max(slo[j], last(j) - dv), hi = std::min(shi[j], last(j) + dv);
+          if (!(lo <= hi)) lo = slo[j], hi = shi[j];
           assert_true(std::isfinite(qb(j)));
           worst_box = std::max(worst_box, std::max(qb(j) - hi, lo - qb(j)));
           assert_true(qb(j) >= lo && qb(j) <= hi);

@@ -447,7 +447,8 @@ bool clamp_to_joint_boxes(const double* safe_lo, const double* safe_hi, const Ve
 // direction: in the short transients where the acceleration boxes bind, a direction bent a
 // little follows the twist better than the whole twist scaled down (docs/algorithms.md, "The
 // bend"). When one is chosen, r->bent is set and r->scale becomes the share of u along J qdot,
-// in [0, 1]. Cost: steps + 1 clamps, steps + 1 products J x and steps - 1 solves.
+// in [0, 1]. Cost: at most steps + 1 clamps, steps + 1 products J x and steps - 1 solves; a
+// lone candidate held at a safety bound costs its clamp alone.
 template <int N>
 void bend_toward_twist(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& law,
                        const double* safe_lo, const double* safe_hi, const VecN<N>& last,
@@ -458,22 +459,30 @@ void bend_toward_twist(const PseudoInverse<N>& P, const Vec6& u, const VecN<N>& 
   VecN<N>& best = scratch->bend_best;
   Vec6& Jc = scratch->bend_J;
   Vec6& Jbest = scratch->bend_J_best;
-  // Every vector is judged by what the drive makes of it within the period: its clamp to the
-  // joint boxes (qdot itself, unless the boxes were widened to reach 0).
-  c = *qdot;
-  (void)clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
-  jacobian_times<N, double>(J.data(), c.data(), Jc.data());
-  double e_best = (Jc - u).squaredNorm();
-  bool bent = false;
+  double e_best = 0.0;
+  bool judged = false, bent = false;
   c = law;
   for (int k = 0; k < steps; ++k) {  // bound: steps (Params: at most 8)
     if (k > 0) c += P.solve(u - Jc);  // (Jc: the last candidate's)
     const bool at_safety = clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &c);
-    jacobian_times<N, double>(J.data(), c.data(), Jc.data());
-    const double e = (Jc - u).squaredNorm();
     // Only acceleration transients are bent: at a velocity or position limit SNS's direction
-    // is the point (a clamped joint's share of the motion would go elsewhere).
-    if (!at_safety && e < e_best) {
+    // is the point (a clamped joint's share of the motion would go elsewhere). The last such
+    // candidate needs no J x (nothing steps from it).
+    if (at_safety && k + 1 == steps) break;
+    jacobian_times<N, double>(J.data(), c.data(), Jc.data());
+    if (at_safety) continue;
+    if (!judged) {
+      // Every vector is judged by what the drive makes of it within the period: its clamp to
+      // the joint boxes (qdot itself, unless the boxes were widened to reach 0). Computed at
+      // the first candidate that may compete (best and Jbest as scratch until one wins).
+      best = *qdot;
+      (void)clamp_to_joint_boxes<N>(safe_lo, safe_hi, last, dv, &best);
+      jacobian_times<N, double>(J.data(), best.data(), Jbest.data());
+      e_best = (Jbest - u).squaredNorm();
+      judged = true;
+    }
+    const double e = (Jc - u).squaredNorm();
+    if (e < e_best) {
       e_best = e;
       best = c;
       Jbest = Jc;
