@@ -270,6 +270,61 @@ void test_lane_normals_and_log(void** state) {
   assert_int_equal(bad, 0);
 }
 
+// rotation_log<V> against rotation_log(Mat3) per lane, and the scalar one against the Eigen
+// formula it replaced (s.norm(), trace(), th / (2 sn) s) and against rotation_exp: random
+// rotations, tiny ones (the series) and ones at and near pi (the axis from the diagonal), mixed
+// within one vector.
+Vec3 eigen_rotation_log(const Mat3& R) {
+  const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double sn = 0.5 * s.norm();
+  const double cs = 0.5 * (R.trace() - 1.0);
+  const double th = math::atan2(sn, cs);
+  if (sn < 1e-9 && cs < 0.0) return rotation_log_near_pi(R, th);
+  if (sn < 1e-12) return 0.5 * s;
+  return (th / (2.0 * sn)) * s;
+}
+void test_rotation_log_lanes(void** state) {
+  (void)state;
+  constexpr int W = lanes::kLanes;
+  std::mt19937_64 g(10);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  long bad = 0, near_pi = 0, tiny = 0;
+  double worst = 0.0;
+  for (int it = 0; it < 5000; ++it) {
+    double R[9][W];
+    Mat3 Rs[W];
+    for (int l = 0; l < W; ++l) {
+      Vec3 axis(n01(g), n01(g), n01(g));
+      axis.normalize();
+      const int kind = static_cast<int>(g() % 4);
+      const double th = kind == 0   ? kPi * u01(g)
+                        : kind == 1 ? kPi - 1e-11 * u01(g)  // at and near pi
+                        : kind == 2 ? 1e-13 * u01(g)        // the series
+                                    : kPi;
+      Rs[l] = rotation_exp(Vec3(th * axis));
+      for (int i = 0; i < 9; ++i) R[i][l] = Rs[l].data()[i];
+    }
+    lanes::V M[9], w[3];
+    for (int i = 0; i < 9; ++i) M[i] = lanes::load(R[i]);
+    rotation_log<lanes::V>(M, w);
+    for (int l = 0; l < W; ++l) {
+      const Vec3 ws = rotation_log(Rs[l]), we = eigen_rotation_log(Rs[l]);
+      for (int i = 0; i < 3; ++i) bad += !same(w[i][l], ws(i)) + !same(ws(i), we(i));
+      const Vec3 sk(Rs[l](2, 1) - Rs[l](1, 2), Rs[l](0, 2) - Rs[l](2, 0), Rs[l](1, 0) - Rs[l](0, 1));
+      near_pi += 0.5 * sk.norm() < 1e-9 && Rs[l].trace() < 1.0;
+      tiny += 0.5 * sk.norm() < 1e-12 && Rs[l].trace() > 1.0;
+      const double err = (rotation_exp(ws) - Rs[l]).cwiseAbs().maxCoeff();
+      if (err > worst) worst = err;
+    }
+  }
+  std::printf("rotation_log lanes vs scalar vs Eigen: %ld differing values (%ld near pi, %ld tiny), "
+              "worst |exp(log R) - R| %.3g\n", bad, near_pi, tiny, worst);
+  assert_int_equal(bad, 0);
+  assert_true(near_pi > 1000 && tiny > 1000);  // both rare branches ran in many vectors
+  assert_true(worst < 1e-9);
+}
+
 // Halves<0, n> is the order Eigen's fixed-size products and norms sum in.
 void test_halves_is_eigen_order(void** state) {
   (void)state;
@@ -310,6 +365,7 @@ int main(void) {
       cmocka_unit_test(test_lane_helpers),
       cmocka_unit_test(test_halves_is_eigen_order),
       cmocka_unit_test(test_lane_normals_and_log),
+      cmocka_unit_test(test_rotation_log_lanes),
       cmocka_unit_test(test_fetch_long_preset),
       cmocka_unit_test(test_fetch_on_robot_and_short),
       cmocka_unit_test(test_fetch_singular_ramps_two_batches),

@@ -61,7 +61,10 @@ class Chain {
   // FK, J, and a factored right inverse with Nakamura-Hanafusa damping: lambda^2 =
   // damping_max^2 (1 - m/m0)^2 below the manipulability threshold m0, else 0.
   // Cost: fk_jacobian + one 6x6 factorization, and below m0 one more LDL^T (refactor).
-  void evaluate(const VecN<N>& q, double damping_max, double m0, ChainEval<N>* out) const {
+  // Always inlined: whether g++ inlined it into the fast path moved with unrelated code in the
+  // same translation unit (its inlining budget), and with it make embedded's count of the fast
+  // path with SNS by ~20 instructions either way; inlined, the count is the lower one.
+  [[gnu::always_inline]] void evaluate(const VecN<N>& q, double damping_max, double m0, ChainEval<N>* out) const {
     kinematics(q, &out->pose, &out->J);
     out->P.factor(out->J, 0.0);
     out->m = out->P.manipulability();

@@ -85,6 +85,29 @@ inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
   return r;
 }
 
+// J J^T's lower triangle into A (undamped): A(r, c) = sum over k = 0 .. N-1, in order, of
+// J(r, k) J(c, k). J column-major 6 x N, read as stored state through lanes::at<T>: a double's
+// Jacobian, or lanes kept [entry][lane]. The one definition for a double (PseudoInverse's
+// factor) and for lanes (LaneOps::factor: the rollout lanes, PrediKCT's leaves). Fixed trip
+// counts, unrolled completely (g++ leaves the triangular loops rolled, which cost ~20% of the
+// factorization in loop control and address arithmetic; the inner sum rolled cost as much
+// again on a Cortex-M7); unrolling keeps each sum's order: the same bits. A is written only
+// after all of J is read: no store between the loads, so each entry of J is loaded once.
+// Cost: 21 N multiply-adds.
+template <int N, class T>
+inline void gram6(const double* J, T (&A)[6][6]) {
+#pragma GCC unroll 6
+  for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+#pragma GCC unroll 6
+    for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
+      T acc = lanes::splat<T>(0.0);
+#pragma GCC unroll 16
+      for (int k = 0; k < N; ++k) acc += lanes::at<T>(J, 6 * k + r) * lanes::at<T>(J, 6 * k + c);  // bound: N
+      A[r][c] = acc;
+    }
+  }
+}
+
 // LDL^T of the 6x6 symmetric positive definite A (its lower triangle) into the strictly lower
 // part of L (unit diagonal implied), the pivots d and their inverses inv_d: one division per
 // column and no square root on the critical path, which is the sequential part of a 6x6
@@ -313,21 +336,12 @@ class PseudoInverse {
   // factor() of the J_ held.
   bool factor_own(double damping2) {
     damping2_ = damping2;
-    const double* j = J_.data();
     double A[6][6];
-    // Fixed trip counts, unrolled completely (g++ leaves the triangular loops rolled, which
-    // cost ~20% of factor() in loop control and address arithmetic; the inner sum rolled cost
-    // as much again on a Cortex-M7). Unrolling keeps each sum's order: the same bits.
+    gram6<N, double>(J_.data(), A);
 #pragma GCC unroll 6
-    for (int r = 0; r < 6; ++r) {    // bound: 6 rows
+    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
 #pragma GCC unroll 6
-      for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns (lower triangle)
-        double acc = 0.0;
-#pragma GCC unroll 16
-        for (int k = 0; k < N; ++k) acc += j[6 * k + r] * j[6 * k + c];  // bound: N
-        A[r][c] = acc;
-        L_[c][r] = acc;  // J J^T kept in L_'s unused upper triangle, for refactor()
-      }
+      for (int c = 0; c <= r; ++c) L_[c][r] = A[r][c];  // bound: r + 1 (J J^T kept in L_'s unused upper triangle, for refactor())
       A[r][r] += damping2;
     }
     return ldl(A);

@@ -207,6 +207,19 @@ inline unsigned bits(Mask m) {
 #endif
 }
 
+// One lane of a value, for the rare work a kernel does lane by lane (a double has one lane:
+// itself), and whether a mask's lane is set.
+template <class T>
+constexpr int width() {
+  return static_cast<int>(sizeof(T) / sizeof(double));
+}
+inline double lane(double x, int) { return x; }
+inline double lane(V x, int l) { return x[l]; }
+inline void set_lane(double* x, int, double c) { *x = c; }
+inline void set_lane(V* x, int l, double c) { (*x)[l] = c; }
+inline bool lane_set(bool m, int) { return m; }
+inline bool lane_set(Mask m, int l) { return m[l] != 0; }
+
 // Whether any lane's test holds (a double's: the test), for a branch around work that only
 // some lanes need.
 inline bool any(bool m) { return m; }

@@ -20,6 +20,27 @@
 
 namespace pks {
 
+// The goal model's command (section 4.2.2): the twist u* toward the goal, each component with
+// noise in proportion to its size, u_i = u*_i + noise_frac |u*_i| n_i (n_i standard normals, in
+// the order drawn), then rescaled to `speed` (a zero twist is kept). T a double or a lanes::V:
+// the one definition for OperatorModel::sample_command and the rollout lanes. Eigen's bits for
+// the norm (summed by halves). Cost: one sqrt, one division, ~30 flops.
+template <class T>
+inline void goal_model_command(const T* ustar, const T* normal, double noise_frac, double speed,
+                               T* u) {
+  T sq[6];
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {  // bound: 6 components
+    u[i] = ustar[i] + noise_frac * lanes::vabs(ustar[i]) * normal[i];
+    sq[i] = u[i] * u[i];
+  }
+  const T n = lanes::vsqrt(lanes::Halves<0, 6>::of(sq));
+  const auto pos = n > 0.0;
+  const T scale = speed / n;
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) u[i] = lanes::select(pos, u[i] * scale, u[i]);  // bound: 6
+}
+
 template <int MaxGoals>
 class OperatorModel {
  public:
@@ -216,11 +237,9 @@ class OperatorModel {
     }
     if (uses_goals() && goal >= 0) {
       const Vec6 ustar = twist_toward(ee, goals_[goal]);
-      for (int i = 0; i < 6; ++i)  // bound: 6 components
-        u(i) = ustar(i) + noise_frac_ * std::fabs(ustar(i)) * rng->normal();
-      const double n = u.norm();
-      const double speed = command_speed();
-      if (n > 0.0) u *= speed / n;
+      double normal[6];
+      for (int i = 0; i < 6; ++i) normal[i] = rng->normal();  // bound: 6 components
+      goal_model_command<double>(ustar.data(), normal, noise_frac_, command_speed(), u.data());
       return u;
     }
     // Line model: keep the current twist, N(0, line_noise) per component, then rescale the

@@ -50,23 +50,48 @@ inline Mat3 rotation_exp(const Vec3& w) {
 
 // Rotation vector of R (the inverse of rotation_exp), angle in [0, pi]. Accurate near 0 and
 // near pi (where the skew part vanishes and the axis comes from the symmetric part).
-inline Vec3 rotation_log(const Mat3& R) {
-  const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin(th) axis
-  const double sn = 0.5 * s.norm();
-  const double cs = 0.5 * (R.trace() - 1.0);
-  const double th = math::atan2(sn, cs);
-  if (sn < 1e-9 && cs < 0.0) {
-    // Near pi: R = 2 a a^T - I + O(pi - th). Take the axis from the largest diagonal entry.
-    int i = 0;
-    if (R(1, 1) > R(i, i)) i = 1;
-    if (R(2, 2) > R(i, i)) i = 2;
-    Vec3 a = 0.5 * (R.col(i) + Mat3::Identity().col(i));
-    a /= std::sqrt(0.5 * (1.0 + R(i, i)));
-    a.normalize();
-    return th * a;
+// The near-pi case, R = 2 a a^T - I + O(pi - th): the axis from the largest diagonal entry,
+// times th (the angle rotation_log computed). Scalar only: it is rare, and the lanes run it for
+// the lanes that need it.
+inline Vec3 rotation_log_near_pi(const Mat3& R, double th) {
+  int i = 0;
+  if (R(1, 1) > R(i, i)) i = 1;
+  if (R(2, 2) > R(i, i)) i = 2;
+  Vec3 a = 0.5 * (R.col(i) + Mat3::Identity().col(i));
+  a /= std::sqrt(0.5 * (1.0 + R(i, i)));
+  a.normalize();
+  return th * a;
+}
+// The one definition for a double (rotation_log(Mat3) below, Eigen's bits: s.norm() and
+// trace() summed by halves) and for lanes (the rollout lanes' goal model); R column-major.
+// Both sides of the series test are computed (a double's select is a branch after them; the
+// quotient of the discarded side is harmless), then the near-pi lanes are overwritten.
+// Cost: one sqrt, one atan2, one division, ~15 flops.
+template <class T>
+inline void rotation_log(const T* R, T* w) {
+  const T s[3] = {R[5] - R[7], R[6] - R[2], R[1] - R[3]};  // 2 sin(th) axis
+  const T sn = 0.5 * lanes::vsqrt(lanes::sum3(s[0] * s[0], s[1] * s[1], s[2] * s[2]));
+  const T cs = 0.5 * (lanes::sum3(R[0], R[4], R[8]) - 1.0);
+  const T th = lanes::vatan2(sn, cs);
+  const auto small = sn < 1e-12;  // th ~ sn: the first-order series
+  const T f = th / (2.0 * sn);
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) w[i] = lanes::select(small, 0.5 * s[i], f * s[i]);  // bound: 3
+  const auto near_pi = decltype(small)((sn < 1e-9) & (cs < 0.0));
+  if (lanes::any(near_pi)) {
+    for (int l = 0; l < lanes::width<T>(); ++l) {  // bound: kLanes
+      if (!lanes::lane_set(near_pi, l)) continue;
+      Mat3 Rl;
+      for (int i = 0; i < 9; ++i) Rl.data()[i] = lanes::lane(R[i], l);  // bound: 9
+      const Vec3 wl = rotation_log_near_pi(Rl, lanes::lane(th, l));
+      for (int i = 0; i < 3; ++i) lanes::set_lane(&w[i], l, wl(i));  // bound: 3
+    }
   }
-  if (sn < 1e-12) return 0.5 * s;  // th ~ sn: the first-order series
-  return (th / (2.0 * sn)) * s;
+}
+inline Vec3 rotation_log(const Mat3& R) {
+  Vec3 w;
+  rotation_log<double>(R.data(), w.data());
+  return w;
 }
 
 // Geodesic angle between two rotations, in [0, pi], from the relative rotation's trace and
@@ -139,11 +164,30 @@ inline double pose_distance(const Pose& a, const Pose& b) {
          kPoseDistanceAngularWeight * rotation_angle(a.R, b.R);
 }
 
-// A twist pointing from `from` to `to`: [to.p - from.p; log(to.R from.R^T)].
+// A twist pointing from `from` to `to`: [to.p - from.p; log(to.R from.R^T)]. Poses read as
+// stored state through lanes::at<T> (a double's Pose, or lanes kept [entry][lane]): the one
+// definition for a double (twist_toward(Pose, Pose) below, Eigen's bits for the product) and for
+// the rollout lanes' goal model. Cost: 27 multiplies and one rotation_log.
+template <class T>
+inline void twist_toward(const double* from_p, const double* from_R, const double* to_p,
+                         const double* to_R, T* u) {
+  T M[9];
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r) {  // bound: 3
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {  // bound: 3 (M(r, c) = sum_k to_R(r, k) from_R(c, k))
+      M[3 * c + r] = lanes::sum3(lanes::at<T>(to_R, r) * lanes::at<T>(from_R, c),
+                                 lanes::at<T>(to_R, 3 + r) * lanes::at<T>(from_R, 3 + c),
+                                 lanes::at<T>(to_R, 6 + r) * lanes::at<T>(from_R, 6 + c));
+    }
+  }
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) u[i] = lanes::at<T>(to_p, i) - lanes::at<T>(from_p, i);  // bound: 3
+  rotation_log<T>(M, u + 3);
+}
 inline Vec6 twist_toward(const Pose& from, const Pose& to) {
   Vec6 u;
-  u.template head<3>() = to.p - from.p;
-  u.template tail<3>() = rotation_log(to.R * from.R.transpose());
+  twist_toward<double>(from.p.data(), from.R.data(), to.p.data(), to.R.data(), u.data());
   return u;
 }
 

@@ -358,10 +358,9 @@ class PrediKCT {
       }
       Ops::plant(plant_, layer_dt_, qdot, L.q, L.v);
       chain_->model()->fk_jacobian_lanes(&L.q[0][0], &L.pos[0][0], &L.R[0][0], &L.J[0][0]);
-      V J[6 * N], Lf[6][6], d[6], inv_d[6];
-      for (int i = 0; i < 6 * N; ++i) J[i] = lanes::load(L.J[i]);  // bound: 6N
+      V Lf[6][6], d[6], inv_d[6];
       lanes::Mask ok;
-      Ops::factor(J, lanes::splat(0.0), Lf, d, inv_d, &ok);
+      Ops::factor(&L.J[0][0], lanes::splat(0.0), Lf, d, inv_d, &ok);
       V prod = lanes::splat(1.0);
       for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
       const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));

@@ -11,11 +11,11 @@
 //   plant_step_closed                              -> plant()
 //   Chain::evaluate (fk_jacobian, factor, damping) -> evaluate()
 //   transition_reward                              -> reward()
-// Some of these are the scalar code's own templates instantiated on V (docs/design.md, "One
-// definition for a double and for lanes"): the LDL^T and its substitution, eq. 10
+// Most of these are the scalar code's own templates instantiated on V (docs/design.md, "One
+// definition for a double and for lanes"): the goal model's command (twist_toward,
+// rotation_log, goal_model_command), the LDL^T and its substitution, eq. 10
 // (ldl6_solve_with_nullspace), the damping rule, the angle reduction, the plant
-// (plant_detail::joint_step_closed) and the whole reward (transition_reward<T>); the rest is
-// written here a second time, operation for operation.
+// (plant_detail::joint_step_closed), the J J^T and the whole reward (transition_reward<T>).
 // Eigen's fixed-size products and norms sum in halves (lanes::Halves); the hand-written loops
 // of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
 // be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
@@ -29,6 +29,7 @@
 
 #include "pks/chain.hpp"
 #include "pks/lanes.hpp"
+#include "pks/operator_model.hpp"
 #include "pks/plant.hpp"
 #include "pks/pose.hpp"
 #include "pks/rng.hpp"
@@ -44,17 +45,12 @@ struct LaneOps {
   using Mask = lanes::Mask;
   static Mask all() { return Mask{} - 1; }
 
-  // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves).
-  static void factor(const V* J, V damping2, V (&L)[6][6], V (&d)[6], V (&inv_d)[6], Mask* ok_out) {
+  // PseudoInverse::factor on every lane (failed lanes get the zeros the scalar code leaves): J
+  // stored [entry][lane], 6 N entries (the one definitions gram6 and ldl6).
+  static void factor(const double* J, V damping2, V (&L)[6][6], V (&d)[6], V (&inv_d)[6], Mask* ok_out) {
     V A[6][6];
-    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
-      for (int c = 0; c <= r; ++c) {  // bound: r + 1
-        V acc = lanes::splat(0.0);
-        for (int k = 0; k < N; ++k) acc += J[6 * k + r] * J[6 * k + c];  // bound: N
-        A[r][c] = acc;
-      }
-      A[r][r] += damping2;
-    }
+    gram6<N, V>(J, A);
+    for (int r = 0; r < 6; ++r) A[r][r] += damping2;  // bound: 6 rows
     const Mask ok = ldl6(A, L, d, inv_d);
     const V zero = lanes::splat(0.0);
     for (int r = 0; r < 6; ++r) {  // bound: 6
@@ -210,11 +206,9 @@ class RolloutLanes {
     }
     // The factorization: re-factor from J with the same damping (the same operations as the
     // scalar factor() that produced e.P, so the same bits).
-    V J[6 * N];
-    for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
     Mask ok;
     V L[6][6], d[6], inv_d[6];
-    Ops::factor(J, lanes::splat(e.lambda2), L, d, inv_d, &ok);
+    Ops::factor(&J_[0][0], lanes::splat(e.lambda2), L, d, inv_d, &ok);
     store_factor(L, d, inv_d);
   }
 
@@ -228,50 +222,13 @@ class RolloutLanes {
     }
   }
 
-  // OperatorModel::sample_command, goal model: twist_toward the lane's goal, noise, rescale.
+  // OperatorModel::sample_command, goal model (the one definition: twist_toward toward the
+  // lane's goal, then goal_model_command).
   void command(const Setup& S, int s, V* u) const {
-    V fR[9], M[9];
-    for (int i = 0; i < 9; ++i) fR[i] = ld(R_[i]);  // bound: 9
-    // M = goal.R * R^T (column-major: X(r, c) = X[3c + r]).
-    for (int r = 0; r < 3; ++r) {  // bound: 3
-      for (int c = 0; c < 3; ++c) {  // bound: 3
-        M[3 * c + r] = lanes::sum3(ld(gR_[r]) * fR[c], ld(gR_[3 + r]) * fR[3 + c],
-                                   ld(gR_[6 + r]) * fR[6 + c]);
-      }
-    }
-    // rotation_log(M).
-    const V s0 = M[5] - M[7], s1 = M[6] - M[2], s2 = M[1] - M[3];
-    const V sn = 0.5 * lanes::vsqrt(lanes::sum3(s0 * s0, s1 * s1, s2 * s2));
-    const V cs = 0.5 * (lanes::sum3(M[0], M[4], M[8]) - 1.0);
-    const V th = lanes::vatan2(sn, cs);
-    const V f = th / (2.0 * sn);
-    const Mask small = sn < 1e-12;
-    V w[3] = {lanes::select(small, 0.5 * s0, f * s0), lanes::select(small, 0.5 * s1, f * s1),
-              lanes::select(small, 0.5 * s2, f * s2)};
-    const unsigned near_pi = lanes::bits((sn < 1e-9) & (cs < 0.0));
-    if (near_pi != 0u) {
-      for (int l = 0; l < W; ++l) {  // bound: kLanes
-        if (!(near_pi & (1u << l))) continue;
-        Mat3 Ml;
-        for (int i = 0; i < 9; ++i) Ml.data()[i] = M[i][l];  // bound: 9
-        const Vec3 wl = rotation_log(Ml);
-        for (int i = 0; i < 3; ++i) w[i][l] = wl(i);  // bound: 3
-      }
-    }
-    V ustar[6];
-    for (int i = 0; i < 3; ++i) {  // bound: 3
-      ustar[i] = ld(gp_[i]) - ld(pos_[i]);
-      ustar[3 + i] = w[i];
-    }
-    V sq[6];
-    for (int i = 0; i < 6; ++i) {  // bound: 6 components
-      u[i] = ustar[i] + S.noise_frac * lanes::vabs(ustar[i]) * ld(normal[s][i]);
-      sq[i] = u[i] * u[i];
-    }
-    const V n = lanes::vsqrt(lanes::Halves<0, 6>::of(sq));
-    const Mask pos = n > 0.0;
-    const V scale = S.speed / n;
-    for (int i = 0; i < 6; ++i) u[i] = lanes::select(pos, u[i] * scale, u[i]);  // bound: 6
+    V ustar[6], nrm[6];
+    twist_toward<V>(&pos_[0][0], &R_[0][0], &gp_[0][0], &gR_[0][0], ustar);
+    for (int i = 0; i < 6; ++i) nrm[i] = ld(normal[s][i]);  // bound: 6
+    goal_model_command<V>(ustar, nrm, S.noise_frac, S.speed, u);
   }
 
   // z = alpha * difference(target, q) (eq. 9), then solve_with_nullspace(u, z) (eq. 10: the one
@@ -290,11 +247,9 @@ class RolloutLanes {
   // Chain::evaluate at the new state.
   void evaluate(const Setup& S) {
     S.chain->model()->fk_jacobian_lanes(&q_[0][0], &pos_[0][0], &R_[0][0], &J_[0][0]);
-    V J[6 * N];
-    for (int i = 0; i < 6 * N; ++i) J[i] = ld(J_[i]);  // bound: 6N
     Mask ok;
     V L[6][6], d[6], inv_d[6];
-    Ops::factor(J, lanes::splat(0.0), L, d, inv_d, &ok);
+    Ops::factor(&J_[0][0], lanes::splat(0.0), L, d, inv_d, &ok);
     V prod = lanes::splat(1.0);
     for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
     const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
@@ -304,7 +259,7 @@ class RolloutLanes {
       const V lambda2 =
           lanes::select(need, damping_lambda2(m, S.damping_max, S.damping_m0), lanes::splat(0.0));
       V L2[6][6], d2[6], inv2[6];
-      Ops::factor(J, lambda2, L2, d2, inv2, &ok);
+      Ops::factor(&J_[0][0], lambda2, L2, d2, inv2, &ok);
       for (int c = 0; c < 6; ++c) {  // bound: 6
         d[c] = lanes::select(need, d2[c], d[c]);
         inv_d[c] = lanes::select(need, inv2[c], inv_d[c]);
