@@ -63,9 +63,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------------------------
  * Version. The major number changes on any change of this contract (before 1.0, the minor). */
 #define PKS_VERSION_MAJOR 0
-#define PKS_VERSION_MINOR 8
+#define PKS_VERSION_MINOR 9
 #define PKS_VERSION_PATCH 0
-#define PKS_VERSION_STRING "0.8.0"
+#define PKS_VERSION_STRING "0.9.0"
 /* (major << 16) | (minor << 8) | patch, unsigned (no cast: C++'s -Wold-style-cast stays quiet) */
 #define PKS_VERSION_NUMBER \
   (PKS_VERSION_MAJOR * 65536u + PKS_VERSION_MINOR * 256u + PKS_VERSION_PATCH * 1u)
@@ -87,7 +87,7 @@ const char* pks_version_string(void);
  * patch release does not change them). pks_controller_size() returns the same numbers. */
 #define PKS_CONTROLLER_SIZE_DESKTOP 7864320u /* 7.5 MiB */
 #define PKS_CONTROLLER_SIZE_MCU 73728u       /* 72 KiB */
-#define PKS_CONTROLLER_ALIGN 16u
+#define PKS_CONTROLLER_ALIGN 64u  /* one cache line: the lanes' vectors never straddle two */
 
 /* Limits on inputs that are not configuration: beyond them a value is an error, not a state. */
 #define PKS_CONTINUOUS_Q_MAX_RAD 1.0e5 /* |q| of a continuous joint (and of any kinematics query) */

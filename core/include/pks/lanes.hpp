@@ -55,6 +55,10 @@ constexpr int kLanes = 4;
 constexpr int kLanes = 8;
 #endif
 typedef double V __attribute__((vector_size(8 * kLanes)));
+// The alignment of lane state kept as doubles ([entry][lane]): one V, so that a V's load or
+// store never straddles two cache lines (a straddling one measured ~4% of the AVX-512 search:
+// docs/benchmarks.md). The C ABI's PKS_CONTROLLER_ALIGN is a multiple of it.
+constexpr unsigned kAlign = sizeof(V);
 // A comparison's result: a 64-bit integer per lane, all ones or all zeros.
 typedef decltype(V{} < V{}) Mask;
 

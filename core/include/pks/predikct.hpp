@@ -640,11 +640,18 @@ class PrediKCT {
   int nodes_used_ = 0, cands_used_ = 0, states_used_ = 0;
   // The last layer's candidates in lanes ([entry][lane]), desktop profile only.
   struct LeafLanes {
-    double q[N][lanes::kLanes], v[N][lanes::kLanes], v0[N][lanes::kLanes];
-    double z[N][lanes::kLanes], u[6][lanes::kLanes];
+    // Each array aligned to one V (lanes::kAlign).
+    alignas(lanes::kAlign) double q[N][lanes::kLanes];
+    alignas(lanes::kAlign) double v[N][lanes::kLanes];
+    alignas(lanes::kAlign) double v0[N][lanes::kLanes];
+    alignas(lanes::kAlign) double z[N][lanes::kLanes];
+    alignas(lanes::kAlign) double u[6][lanes::kLanes];
     int state[lanes::kLanes];
-    double ip[3][lanes::kLanes], iR[9][lanes::kLanes];  // the MC node's ideal pose
-    double pos[3][lanes::kLanes], R[9][lanes::kLanes], J[6 * N][lanes::kLanes];
+    alignas(lanes::kAlign) double ip[3][lanes::kLanes];  // the MC node's ideal pose
+    alignas(lanes::kAlign) double iR[9][lanes::kLanes];
+    alignas(lanes::kAlign) double pos[3][lanes::kLanes];
+    alignas(lanes::kAlign) double R[9][lanes::kLanes];
+    alignas(lanes::kAlign) double J[6 * N][lanes::kLanes];
     int cand[lanes::kLanes];
   };
   struct NoLeafLanes {};

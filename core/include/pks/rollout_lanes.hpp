@@ -136,12 +136,12 @@ class RolloutLanes {
 
   // Inputs: normal[s][i][l] is the i-th normal draw of step s of lane l, in the order
   // sample_command draws them.
-  double normal[MaxSteps][6][W];
+  alignas(lanes::kAlign) double normal[MaxSteps][6][W];
   // Outputs: the reward of each step, and the state before each step (hist[s]; hist[L] after
   // the last), for storing alignment states and for continuing a lane in scalar code.
-  double reward_out[MaxSteps][W];
-  double q_hist[MaxSteps + 1][N][W];
-  double v_hist[MaxSteps + 1][N][W];
+  alignas(lanes::kAlign) double reward_out[MaxSteps][W];
+  alignas(lanes::kAlign) double q_hist[MaxSteps + 1][N][W];
+  alignas(lanes::kAlign) double v_hist[MaxSteps + 1][N][W];
 
   // Lane l's normal draws from raw rng words, in order (normal[s][i][l] from bits[6 s + i]).
   void set_normals(int l, const std::uint64_t* bits, int count) {
@@ -212,8 +212,7 @@ class RolloutLanes {
     store_factor(L, d, inv_d);
   }
 
-  // The factor is kept as doubles, not vectors: vector members would raise the state's
-  // alignment to 64 bytes (the C ABI's PKS_CONTROLLER_ALIGN).
+  // The factor is kept as doubles, each array aligned to one V (lanes::kAlign).
   void store_factor(const V (*L)[6], const V* d, const V* inv_d) {
     for (int r = 0; r < 6; ++r) {  // bound: 6
       lanes::store(d_[r], d[r]);
@@ -282,10 +281,17 @@ class RolloutLanes {
   // Lane state, [entry][lane]. Public like the outputs above only because the C ABI needs the
   // controller state standard-layout (one access level for all data members).
  public:
-  double q_[N][W], v_[N][W];
-  double pos_[3][W], R_[9][W], J_[6 * N][W], m_[W];
-  double L_[6][6][W], d_[6][W], inv_d_[6][W];
-  double gp_[3][W], gR_[9][W];  // each lane's goal pose
+  alignas(lanes::kAlign) double q_[N][W];
+  alignas(lanes::kAlign) double v_[N][W];
+  alignas(lanes::kAlign) double pos_[3][W];
+  alignas(lanes::kAlign) double R_[9][W];
+  alignas(lanes::kAlign) double J_[6 * N][W];
+  alignas(lanes::kAlign) double m_[W];
+  alignas(lanes::kAlign) double L_[6][6][W];
+  alignas(lanes::kAlign) double d_[6][W];
+  alignas(lanes::kAlign) double inv_d_[6][W];
+  alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
+  alignas(lanes::kAlign) double gR_[9][W];
   Setup S_;
 };
 
