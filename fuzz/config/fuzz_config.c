@@ -243,7 +243,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cfg.port.ctx = NULL;
 
   /* 3. Memory: mostly right, sometimes short or misaligned. */
-  if ((head & 0x30) == 0x30) offset = fz_u8(s) % 17;
+  if ((head & 0x30) == 0x30) offset = fz_u8(s) % (PKS_CONTROLLER_ALIGN + 1);
   if ((head & 0xc0) == 0xc0) msize = fz_u16(s) * (size_t)fz_u8(s);
   if (msize > sizeof(g_mem) - offset) msize = sizeof(g_mem) - offset;
   copy = cfg;
@@ -253,7 +253,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     pks_controller_t* prev = NULL;
     PKS_FUZZ_CHECK(pks_config_default(&base, PKS_PRESET_MIN_NORM, "fetch_gripper") == PKS_OK, "");
     base.profile = PKS_PROFILE_MCU;
-    PKS_FUZZ_CHECK(pks_init(g_mem + offset, msize, &base, &prev) == PKS_OK || offset % 16 != 0 ||
+    PKS_FUZZ_CHECK(pks_init(g_mem + offset, msize, &base, &prev) == PKS_OK || offset % PKS_CONTROLLER_ALIGN != 0 ||
                        msize < PKS_CONTROLLER_SIZE_MCU,
                    "base init");
   }

@@ -112,10 +112,12 @@ int follow(const std::vector<Cycle>& cs, const std::string& robot, double accel,
   pks_config_t cfg;
   if (pks_config_default(&cfg, PKS_PRESET_MIN_NORM, robot.c_str()) != PKS_OK) throw std::runtime_error("unknown robot " + robot);
   cfg.profile = PKS_PROFILE_MCU;
-  std::vector<unsigned char> mem(pks_controller_size(PKS_PROFILE_MCU) + 16);
-  void* p = mem.data() + (16 - reinterpret_cast<uintptr_t>(mem.data()) % 16) % 16;
+  const size_t align = pks_controller_align();
+  std::vector<unsigned char> mem(pks_controller_size(PKS_PROFILE_MCU) + align);
+  void* p = mem.data() + (align - reinterpret_cast<uintptr_t>(mem.data()) % align) % align;
   pks_controller_t* ctl = nullptr;
-  if (pks_init(p, pks_controller_size(PKS_PROFILE_MCU), &cfg, &ctl) != PKS_OK) throw std::runtime_error("pks_init");
+  const pks_status_t st = pks_init(p, pks_controller_size(PKS_PROFILE_MCU), &cfg, &ctl);
+  if (st != PKS_OK) throw std::runtime_error(std::string("pks_init: ") + pks_status_str(st));
   long checked = 0, zero = 0, stale = 0, refused = 0, other = 0, bad = 0;
   double worst = 0.0;
   const unsigned task_changing = PKS_FLAG_SATURATED | PKS_FLAG_NEAR_SINGULAR | PKS_FLAG_STALE | PKS_FLAG_ZERO_TWIST |
