@@ -51,20 +51,21 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   }
   ChainEval<N> ev;
   ch.evaluate(in.q, 0.0, 0.0, &ev);
+  const Jacobian<N> J = ev.J();  // kept: the refactors below replace P's
   // The task-space part of the law: J^+ u, with the damped baseline's own fixed damping.
   if (c.params().algorithm == Algorithm::kDamped)
-    ev.P.factor(ev.J, c.params().damping * c.params().damping);
+    ev.P.factor(J, c.params().damping * c.params().damping);
   // The recommended PrediKCS: its law is damped too, and weighted (law_angular_weight w: the
   // damped solve of W J qdot = W u, W = diag(1, 1, 1, w, w, w)).
   const double w = c.params().law_damping > 0.0 ? c.params().law_angular_weight : 1.0;
   Vec6 u = in.twist;
   if (c.params().law_damping > 0.0) {
-    Jacobian<N> Jw = ev.J;
+    Jacobian<N> Jw = J;
     Jw.bottomRows<3>() *= w;
     u.tail<3>() *= w;
     ev.P.factor(Jw, c.params().law_damping * c.params().law_damping);
   }
-  const Vec6 want = ev.J * ev.P.solve(u);
+  const Vec6 want = J * ev.P.solve(u);
   // The bound: rounding (1e-9) for an exact projection; with the damped law (law_damping
   // lambda) its twice-projected nullspace term leaks (lambda^2 (J J^T + lambda^2 I)^-1)^2 J z,
   // whose norm is at most max_sigma sigma (lambda^2 / (sigma^2 + lambda^2))^2 |z| =
@@ -77,7 +78,7 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   double bound = 1e-9;
   const double lam = c.params().law_damping;
   if (lam > 0.0) bound += 3.0 * std::sqrt(3.0) / 16.0 * lam * zmax / (w < 1.0 ? w : 1.0);
-  return (ev.J * out.qdot - want).norm() / bound;  // must stay below 1
+  return (J * out.qdot - want).norm() / bound;  // must stay below 1
 }
 
 static void property_run(Preset preset, long cycles, std::uint64_t seed) {
@@ -436,7 +437,7 @@ static void test_singularity_no_spike(void** s) {
     ch.evaluate(q, c->params().damping_max, c->params().damping_manip_threshold, &ev);
     worst_damped = std::fmax(worst_damped, ev.P.solve(u).cwiseAbs().maxCoeff());
     PseudoInverse<N> P;
-    if (P.factor(ev.J, 0.0)) worst_undamped = std::fmax(worst_undamped, P.solve(u).cwiseAbs().maxCoeff());
+    if (P.factor(ev.J(), 0.0)) worst_undamped = std::fmax(worst_undamped, P.solve(u).cwiseAbs().maxCoeff());
     StepOutput<N> out;
     c->step(input(q, u, 0.1 * (i + 1)), steps(0), &out);
     for (int j = 0; j < N; ++j) assert_true(std::fabs(out.qdot(j)) <= ch.velocity()[j]);
@@ -470,7 +471,7 @@ static void test_nullspace_scaling(void** s) {
       c->step(input(q, u, 0.1 * (i + 1)), steps(0), &out);
       ChainEval<N> ev;
       c->chain().evaluate(q, 0.0, 0.0, &ev);
-      worst_leak = std::fmax(worst_leak, (ev.J * out.qdot - u).norm());
+      worst_leak = std::fmax(worst_leak, (ev.J() * out.qdot - u).norm());
       scaled += (out.flags & kFlagNullspaceScaled) ? 1 : 0;
       saturated += (out.flags & kFlagSaturated) ? 1 : 0;
       if (on) {

@@ -458,10 +458,11 @@ static void controller_run(Preset preset, long cycles, std::uint64_t seed, int b
       }
       ChainEval<N> ev;
       ch.evaluate(q, prm.damping_max, prm.damping_manip_threshold, &ev);
-      if (prm.algorithm == Algorithm::kDamped) ev.P.factor(ev.J, prm.damping * prm.damping);
+      const Jacobian<N> J0 = ev.J();  // kept: the damped refactor replaces P's
+      if (prm.algorithm == Algorithm::kDamped) ev.P.factor(J0, prm.damping * prm.damping);
       static ExecutorScratch<N> sc;
       Vec want;
-      const ExecutorResult er = sns_execute<N>(ev.J, ev.P.damping2(), in.twist, Vec::Zero(), lo,
+      const ExecutorResult er = sns_execute<N>(J0, ev.P.damping2(), in.twist, Vec::Zero(), lo,
                                                hi, prm.sns_max_iterations, &sc, &want);
       // The controller skips these boxes when no scale of the law's own J^+ u fits them.
       const Vec a0 = ev.P.solve(in.twist);

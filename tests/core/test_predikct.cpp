@@ -59,7 +59,7 @@ class ReferenceTree {
       McNode& node = mc_[i];
       if (node.parent_cand != grad_state) {
         chain_->evaluate(node.q, p_.damping_max, p_.damping_manip_threshold, &ev);
-        grad = manipulability_gradient<N>(ev.J, chain_->types());
+        grad = manipulability_gradient<N>(ev.J(), chain_->types());
         grad_state = node.parent_cand;
       }
       node.first_cand = n_cand;

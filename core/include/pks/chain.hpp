@@ -16,10 +16,12 @@ namespace pks {
 template <int N>
 struct ChainEval {
   Pose pose;
-  Jacobian<N> J;
   PseudoInverse<N> P;
   double m = 0.0;        // sqrt(det(J J^T)), undamped
   double lambda2 = 0.0;  // damping used in P (0 away from singularities)
+  // J at q: the one P holds and factors (written there by the FK, not copied). After the
+  // weighted law's refactor (law_factor) it is W J: read it before, or keep a copy.
+  const Jacobian<N>& J() const { return P.jacobian(); }
 };
 
 template <int N>
@@ -65,8 +67,8 @@ class Chain {
   // same translation unit (its inlining budget), and with it make embedded's count of the fast
   // path with SNS by ~20 instructions either way; inlined, the count is the lower one.
   [[gnu::always_inline]] void evaluate(const VecN<N>& q, double damping_max, double m0, ChainEval<N>* out) const {
-    kinematics(q, &out->pose, &out->J);
-    out->P.factor(out->J, 0.0);
+    kinematics(q, &out->pose, out->P.jacobian_to_fill());  // J written where P keeps it
+    out->P.factor_in_place(0.0);
     out->m = out->P.manipulability();
     out->lambda2 = 0.0;
     if (damping_applies(out->m, damping_max, m0)) {

@@ -301,7 +301,7 @@ class Controller {
         null->setZero();
         return;
       case Algorithm::kGradientProjection:  // eq. 2
-        *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J, chain_.types()));
+        *null = ev.P.project_nullspace(p_.gradient_gain * manipulability_gradient<N>(ev.J(), chain_.types()));
         return;
       case Algorithm::kPrediKCT:
         *null = search_.kct.decide(in.q, in.v, u, op_, &rng_) - *task;
@@ -379,7 +379,7 @@ class Controller {
   double servo_scale(const StepInput<N>& in, const ChainEval<N>& ev) {
     if (!(p_.servo_cond_halt > 0.0)) return 1.0;
     PseudoInverse<N>& P = exec_.P;
-    P.factor(ev.J, 0.0);
+    P.factor(ev.J(), 0.0);
     const double k0 = condition_number<N>(P);
     if (!(k0 > p_.servo_cond_slowdown)) return 1.0;
     // A 1 mrad step along the min-norm motion J^+ u (Servo probes a small step too).

@@ -267,6 +267,10 @@ class PseudoInverse {
     return lo / hi;
   }
   const Jacobian<N>& jacobian() const { return J_; }
+  // Where a caller may write J in place (Chain::evaluate's FK), then factor_in_place(damping2):
+  // factor() of that J without copying it. Cost: factor()'s, less the copy of 6 N doubles.
+  Jacobian<N>* jacobian_to_fill() { return &J_; }
+  bool factor_in_place(double damping2) { return factor_own(damping2); }
 
   // (J J^T + lambda^2 I)^-1 b by forward and back substitution (ldl6_solve). Cost 6^2 flops.
   [[gnu::always_inline]] Vec6 solve6(const Vec6& b) const {

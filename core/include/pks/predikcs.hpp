@@ -130,7 +130,7 @@ class PrediKCS {
     count_ = 0;
     for (int i = 0; i < Profile::kMaxArms; ++i) set_alive(i, false);  // bound: kMaxArms
     work_.active = false;
-    batch_.active = false;
+    batch_.end();
     draw_.active = false;
     has_best_ = false;
     best_slot_ = -1;
@@ -147,20 +147,20 @@ class PrediKCS {
   // cycle's operator model, as the scalar search computes them. Cost: one Chain::evaluate and at
   // most 1 + 6 kMaxSteps rng draws.
   void settle(Rng* rng) {
-    if (!batch_.active) return;
-    const bool mine = work_.active && in_lanes(work_.rollout);
-    batch_.active = false;
+    if (!batch_.active()) return;
+    const bool mine = work_.active && batch_.holds(work_.rollout);
+    batch_.end();
     ++stats_.lane_settles;
     if (!mine) return;
-    const int l = work_.rollout - batch_.r0;
-    *rng = batch_.start[l];
+    const int l = batch_.lane_of(work_.rollout);
+    *rng = batch_.start_rng(l);
     // Rollout r's draws so far: none before its first step, then its goal and 6 per step.
     const int draws = work_.step == 0 ? 0 : 1 + 6 * work_.step;
     for (int i = 0; i < draws; ++i) rng->next_u64();  // bound: 1 + 6 kMaxSteps
     if (work_.step == 0) return;
     // The batch's first rollout, midway: its steps so far into the arm, then scalar code on.
     lanes_out(work_.rollout, work_.step);
-    lanes_state(work_.step, l, &work_.q, &work_.v);
+    batch_.state(work_.step, l, work_.q.data(), work_.v.data());
     work_.goal = arms_[work_.slot].r[work_.rollout].goal;
     work_.cur = 0;
     evaluate(work_.q, &work_.ev[0]);
@@ -560,13 +560,16 @@ class PrediKCS {
   // by side; each unit of that rollout is then one lockstep step of all of them, and the units
   // of the others only count.
   void rollout_step(Rng* rng) {
-    if (work_.step == 0 && !in_lanes(work_.rollout) && lanes_usable()) start_lanes(rng);
-    if (in_lanes(work_.rollout)) {
+    if (work_.step == 0 && !batch_.holds(work_.rollout) && Batch::usable(p_, *chain_, *op_))
+      start_lanes(rng);
+    if (batch_.holds(work_.rollout)) {
       // The batch's first rollout steps all lanes, one lockstep step per unit (so a unit stays
-      // one step's cost); the batch's other rollouts are then complete and only counted.
-      if (batch_.steps_done < sz_.steps) step_lanes();
+      // one step's cost); the batch's other rollouts are then complete and only counted. After
+      // the last lockstep step, every lane's rollout goes into the arm.
+      if (batch_.steps_done() < sz_.steps && batch_.step(sz_.steps))
+        for (int r = batch_.first(); r < batch_.last(); ++r) lanes_out(r, sz_.steps);  // bound: kLanes
       finish_step();
-      if (!in_lanes(work_.rollout)) batch_.active = false;
+      if (!batch_.holds(work_.rollout)) batch_.end();
       return;
     }
     Arm& a = arms_[work_.slot];
@@ -609,105 +612,51 @@ class PrediKCS {
     score_arm(work_.slot);
   }
 
-  // Rollout lanes (pks/rollout_lanes.hpp): the goal model's rollouts, on a profile that has
-  // them, for a robot whose generated code has fk_jacobian_lanes.
-  bool lanes_usable() const {
-    if constexpr (Profile::kRolloutLanes) {
-      // The lanes compute the paper's law only (eq. 10 undamped away from singularities) and
-      // the goal model only.
-      return p_.rollout_lanes && !p_.rollout_executor && !(p_.law_damping > 0.0) &&
-             !(p_.pull_speed_max > 0.0) &&
-             chain_->model()->fk_jacobian_lanes != nullptr &&
-             op_->lanes_compatible();
-    } else {
-      return false;
-    }
-  }
-  bool in_lanes(int rollout) const {
-    return batch_.active && rollout >= batch_.r0 && rollout < batch_.r1;
-  }
-  // Lane l's state before step s (for continuing its rollout in scalar code).
-  void lanes_state(int s, int l, Vec* q, Vec* v) const {
-    if constexpr (Profile::kRolloutLanes) {
-      for (int j = 0; j < N; ++j) {  // bound: N joints
-        (*q)(j) = lanes_.q_hist[s][j][l];
-        (*v)(j) = lanes_.v_hist[s][j][l];
-      }
-    } else {
-      (void)s, (void)l, (void)q, (void)v;
-    }
-  }
-  // One lockstep step of the batch; after the last, every lane's rollout into the arm.
-  void step_lanes() {
-    if constexpr (Profile::kRolloutLanes) {
-      lanes_.step(batch_.steps_done);
-      if (++batch_.steps_done < sz_.steps) return;
-      for (int r = batch_.r0; r < batch_.r1; ++r) lanes_out(r, sz_.steps);  // bound: kLanes
-    }
-  }
-  // Rollout r's lane outputs for its first `steps` steps: the rewards and the stored states.
+  // Rollout r's lane outputs for its first `steps` steps into the arm in progress: the
+  // rewards and the stored states.
   void lanes_out(int r, int steps) {
-    if constexpr (Profile::kRolloutLanes) {
-      const int l = r - batch_.r0;
-      Rollout& ro = arms_[work_.slot].r[r];
-      for (int st = 0; st < steps; ++st) ro.reward[st] = lanes_.reward_out[st][l];  // bound: kMaxSteps
-      const int states = steps + 1 < sz_.align_states ? steps + 1 : sz_.align_states;
-      for (int st = 0; st < states; ++st)  // bound: kMaxAlignStates
-        for (int j = 0; j < N; ++j) ro.q[st][j] = static_cast<float>(lanes_.q_hist[st][j][l]);  // bound: N
-    } else {
-      (void)r, (void)steps;
-    }
+    Rollout& ro = arms_[work_.slot].r[r];
+    batch_.out(r, steps, sz_.align_states, ro.reward, ro.q);
   }
   // Starts rollouts work_.rollout .. +kLanes-1 (at most k) of the arm in progress side by
-  // side. The rng is drawn in the scalar search's order: each rollout's goal, then its steps'
-  // normals. Cost: (1 + 6 L) draws per lane and one factorization in lanes.
+  // side (pks/rollout_lanes.hpp, RolloutBatch). The rng is drawn in the scalar search's order:
+  // each rollout's goal, then its steps' normals. Cost: (1 + 6 L) draws per lane and one
+  // factorization in lanes.
   void start_lanes(Rng* rng) {
-    if constexpr (Profile::kRolloutLanes) {
-      constexpr int W = lanes::kLanes;
-      Arm& a = arms_[work_.slot];
-      const int r0 = work_.rollout;
-      const int r1 = r0 + W < p_.k ? r0 + W : p_.k;
-      typename Lanes::Setup S;
-      S.chain = chain_;
-      S.plant = plant_;
-      S.dt = p_.dt;
-      S.alpha = p_.alpha;
-      S.damping_max = p_.damping_max;
-      S.damping_m0 = p_.damping_manip_threshold;
-      S.reward = p_.reward;
-      S.target = a.target.data();
-      S.q0 = work_.q0.data();
-      S.v0 = work_.v0.data();
-      S.ev0 = &work_.ev0;
-      S.noise_frac = op_->noise_frac();
-      S.speed = op_->command_speed();
-      S.steps = sz_.steps;
-      const int draws = 6 * sz_.steps;
-      std::uint64_t bits[6 * Profile::kMaxSteps];
-      for (int l = 0; l < W; ++l) {  // bound: kLanes
-        if (r0 + l >= r1) {  // an idle lane repeats lane 0 (its results are not used)
-          S.goal[l] = S.goal[0];
-          for (int st = 0; st < sz_.steps; ++st)  // bound: kMaxSteps
-            for (int i = 0; i < 6; ++i) lanes_.normal[st][i][l] = lanes_.normal[st][i][0];  // bound: 6
-          continue;
-        }
-        batch_.start[l] = *rng;
-        Rollout& ro = a.r[r0 + l];
-        ro.goal = op_->sample_goal(rng);
-        ro.p_gen = op_->goal_probability(ro.goal);
-        S.goal[l] = &op_->goal(ro.goal);
-        for (int i = 0; i < draws; ++i) bits[i] = rng->next_u64();  // bound: 6 kMaxSteps
-        lanes_.set_normals(l, bits, draws);
+    constexpr int W = lanes::kLanes;
+    Arm& a = arms_[work_.slot];
+    const int r0 = work_.rollout;
+    const int r1 = r0 + W < p_.k ? r0 + W : p_.k;
+    typename Batch::Setup S;
+    S.chain = chain_;
+    S.plant = plant_;
+    S.dt = p_.dt;
+    S.alpha = p_.alpha;
+    S.damping_max = p_.damping_max;
+    S.damping_m0 = p_.damping_manip_threshold;
+    S.reward = p_.reward;
+    S.target = a.target.data();
+    S.q0 = work_.q0.data();
+    S.v0 = work_.v0.data();
+    S.ev0 = &work_.ev0;
+    S.noise_frac = op_->noise_frac();
+    S.speed = op_->command_speed();
+    S.steps = sz_.steps;
+    for (int l = 0; l < W; ++l) {  // bound: kLanes
+      if (r0 + l >= r1) {  // an idle lane repeats lane 0 (its results are not used)
+        S.goal[l] = S.goal[0];
+        batch_.idle_lane(l, sz_.steps);
+        continue;
       }
-      lanes_.begin(S);
-      ++stats_.lane_batches;
-      batch_.active = true;
-      batch_.r0 = r0;
-      batch_.r1 = r1;
-      batch_.steps_done = 0;
-    } else {
-      (void)rng;
+      batch_.begin_lane(l, *rng);
+      Rollout& ro = a.r[r0 + l];
+      ro.goal = op_->sample_goal(rng);
+      ro.p_gen = op_->goal_probability(ro.goal);
+      S.goal[l] = &op_->goal(ro.goal);
+      batch_.draw_normals(l, rng, 6 * sz_.steps);
     }
+    batch_.begin(S, r0, r1);
+    ++stats_.lane_batches;
   }
 
   // FK, J and the law's factorization at q: the manipulability rule's damping, or with
@@ -776,18 +725,10 @@ class PrediKCS {
   double discount_[Profile::kMaxSteps] = {};
 
   Arm arms_[Profile::kMaxArms];
-  // Rollout lanes: which rollouts of the arm in progress are computed, and the rng at the start
-  // of each (to go back to on settle()).
-  struct Batch {
-    bool active = false;
-    int r0 = 0, r1 = 0;  // rollouts [r0, r1) of the arm in progress
-    int steps_done = 0;  // lockstep steps computed (during rollout r0: its step count)
-    Rng start[lanes::kLanes];
-  };
-  struct NoLanes {};
-  using Lanes = RolloutLanes<N, Profile::kMaxSteps>;
+  // The rollouts of the arm in progress that are computed in lanes (pks/rollout_lanes.hpp; on a
+  // profile without lanes an empty type that is never active).
+  using Batch = RolloutBatch<N, Profile::kMaxSteps, Profile::kRolloutLanes>;
   Batch batch_;
-  typename std::conditional<Profile::kRolloutLanes, Lanes, NoLanes>::type lanes_;
   VoronoiCells<N, Profile::kMaxArms, Profile::kRolloutLanes> cells_;  // the arms' targets, compact
   int head_ = 0, count_ = 0;
   Work work_;

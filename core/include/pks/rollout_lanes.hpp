@@ -111,6 +111,24 @@ struct LaneOps {
   }
 };
 
+// What a batch of rollout lanes starts from (RolloutLanes::begin): one arm's target and start
+// state, each lane's goal, and the search's parameters.
+template <int N>
+struct LaneSetup {
+  const Chain<N>* chain;
+  PlantLimits plant;
+  double dt, alpha, damping_max, damping_m0;
+  RewardWeights reward;
+  const double* target;    // N: the arm's q* (eq. 9)
+  const double* q0;        // N: start state of every rollout
+  const double* v0;        // N
+  const ChainEval<N>* ev0; // evaluation at q0
+  const Pose* goal[lanes::kLanes];  // each lane's goal (section 4.2.2)
+  double noise_frac;       // OperatorModel::noise_frac()
+  double speed;            // OperatorModel::command_speed()
+  int steps;               // L <= MaxSteps
+};
+
 template <int N, int MaxSteps>
 class RolloutLanes {
  public:
@@ -119,20 +137,7 @@ class RolloutLanes {
   using Mask = lanes::Mask;
   using Ops = LaneOps<N>;
 
-  struct Setup {
-    const Chain<N>* chain;
-    PlantLimits plant;
-    double dt, alpha, damping_max, damping_m0;
-    RewardWeights reward;
-    const double* target;    // N: the arm's q* (eq. 9)
-    const double* q0;        // N: start state of every rollout
-    const double* v0;        // N
-    const ChainEval<N>* ev0; // evaluation at q0
-    const Pose* goal[W];     // each lane's goal (section 4.2.2)
-    double noise_frac;       // OperatorModel::noise_frac()
-    double speed;            // OperatorModel::command_speed()
-    int steps;               // L <= MaxSteps
-  };
+  using Setup = LaneSetup<N>;
 
   // Inputs: normal[s][i][l] is the i-th normal draw of step s of lane l, in the order
   // sample_command draws them.
@@ -201,7 +206,7 @@ class RolloutLanes {
     for (int l = 0; l < W; ++l) {  // bound: kLanes
       for (int i = 0; i < 3; ++i) pos_[i][l] = e.pose.p(i);          // bound: 3
       for (int i = 0; i < 9; ++i) R_[i][l] = e.pose.R.data()[i];     // bound: 9
-      for (int i = 0; i < 6 * N; ++i) J_[i][l] = e.J.data()[i];      // bound: 6N
+      for (int i = 0; i < 6 * N; ++i) J_[i][l] = e.J().data()[i];      // bound: 6N
       m_[l] = e.m;
     }
     // The factorization: re-factor from J with the same damping (the same operations as the
@@ -293,6 +298,113 @@ class RolloutLanes {
   alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
   alignas(lanes::kAlign) double gR_[9][W];
   Setup S_;
+};
+
+// The rollout engine's lane side, as PrediKCS's search uses it: a batch of up to kLanes
+// rollouts of the arm in progress computed side by side (RolloutLanes), which of the arm's
+// rollouts it holds, how many lockstep steps are done, and the rng at each rollout's start (for
+// PrediKCS::settle, which goes back to the draws made so far). A profile without lanes
+// (Enabled false) gets the empty specialization below: never usable, never active, nothing
+// stored, so that the search reads the same either way (no `if constexpr` in predikcs.hpp).
+template <int N, int MaxSteps, bool Enabled>
+class RolloutBatch {
+ public:
+  static constexpr int W = lanes::kLanes;
+  using Setup = LaneSetup<N>;
+
+  // Whether the lanes compute what the scalar rollouts would: the paper's law only (eq. 10
+  // undamped away from singularities, no executor, no pull cap), a robot whose generated code
+  // has fk_jacobian_lanes, and an operator model the lanes implement (lanes_compatible).
+  template <class OpModel>
+  static bool usable(const Params& p, const Chain<N>& chain, const OpModel& op) {
+    return p.rollout_lanes && !p.rollout_executor && !(p.law_damping > 0.0) &&
+           !(p.pull_speed_max > 0.0) && chain.model()->fk_jacobian_lanes != nullptr &&
+           op.lanes_compatible();
+  }
+  bool active() const { return active_; }
+  void end() { active_ = false; }
+  // Whether rollout r of the arm in progress is one of the batch's.
+  bool holds(int r) const { return active_ && r >= r0_ && r < r1_; }
+  int lane_of(int r) const { return r - r0_; }
+  int first() const { return r0_; }
+  int last() const { return r1_; }
+  int steps_done() const { return steps_done_; }
+  const Rng& start_rng(int l) const { return start_[l]; }
+
+  // Starting rollouts [r0, r1): lane l's rng at its rollout's start, then its 6 L normal draws
+  // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
+  void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
+  void draw_normals(int l, Rng* rng, int draws) {
+    std::uint64_t bits[6 * MaxSteps];
+    for (int i = 0; i < draws; ++i) bits[i] = rng->next_u64();  // bound: 6 MaxSteps
+    lanes_.set_normals(l, bits, draws);
+  }
+  void idle_lane(int l, int steps) {
+    for (int st = 0; st < steps; ++st)  // bound: MaxSteps
+      for (int i = 0; i < 6; ++i) lanes_.normal[st][i][l] = lanes_.normal[st][i][0];  // bound: 6
+  }
+  // Then the lanes start at S (its pointers valid until the last step). Cost: one
+  // factorization in lanes.
+  void begin(const Setup& S, int r0, int r1) {
+    lanes_.begin(S);
+    active_ = true;
+    r0_ = r0;
+    r1_ = r1;
+    steps_done_ = 0;
+  }
+  // One lockstep step of every lane; true after the last of `steps`. Cost: one lane step.
+  bool step(int steps) {
+    lanes_.step(steps_done_);
+    return ++steps_done_ >= steps;
+  }
+  // Rollout r's outputs for its first `steps` steps: the rewards and the stored states
+  // (at most `states` of them, as floats).
+  void out(int r, int steps, int states, double* reward, float (*q)[N]) const {
+    const int l = r - r0_;
+    for (int st = 0; st < steps; ++st) reward[st] = lanes_.reward_out[st][l];  // bound: MaxSteps
+    const int n = steps + 1 < states ? steps + 1 : states;
+    for (int st = 0; st < n; ++st)  // bound: states
+      for (int j = 0; j < N; ++j) q[st][j] = static_cast<float>(lanes_.q_hist[st][j][l]);  // bound: N
+  }
+  // Lane l's state before step s (for continuing its rollout in scalar code).
+  void state(int s, int l, double* q, double* v) const {
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      q[j] = lanes_.q_hist[s][j][l];
+      v[j] = lanes_.v_hist[s][j][l];
+    }
+  }
+
+ private:
+  bool active_ = false;
+  int r0_ = 0, r1_ = 0;  // rollouts [r0, r1) of the arm in progress
+  int steps_done_ = 0;   // lockstep steps computed (during rollout r0: its step count)
+  Rng start_[lanes::kLanes];
+  RolloutLanes<N, MaxSteps> lanes_;
+};
+
+template <int N, int MaxSteps>
+class RolloutBatch<N, MaxSteps, false> {
+ public:
+  using Setup = LaneSetup<N>;
+  template <class OpModel>
+  static bool usable(const Params&, const Chain<N>&, const OpModel&) {
+    return false;
+  }
+  bool active() const { return false; }
+  void end() {}
+  bool holds(int) const { return false; }
+  int lane_of(int) const { return 0; }
+  int first() const { return 0; }
+  int last() const { return 0; }
+  int steps_done() const { return 0; }
+  Rng start_rng(int) const { return Rng(); }
+  void begin_lane(int, const Rng&) {}
+  void draw_normals(int, Rng*, int) {}
+  void idle_lane(int, int) {}
+  void begin(const Setup&, int, int) {}
+  bool step(int) { return true; }
+  void out(int, int, int, double*, float (*)[N]) const {}
+  void state(int, int, double*, double*) const {}
 };
 
 }  // namespace pks
