@@ -559,8 +559,10 @@ typedef struct pks_budget_t {
  * at most two runs, when joints saturate; with the servo rules one more FK + Jacobian and
  * factorization and two condition-number iterations of 32 steps; PrediKCT: one tree of at
  * most (Q U)^depth nodes) plus O(A) window alignment plus at most
- * budget->max_units units, each bounded. The deadline is checked before every unit, keeping
- * free the time of a large unit seen recently (diagnostics.unit_reserve_ns), so a call that
+ * budget->max_units units, each bounded. The deadline is checked before every unit that
+ * computes (the units of a batch's rollouts that the lanes computed with its first only count,
+ * take no time, and are spent without a clock read), keeping free the time of a large unit
+ * seen recently (diagnostics.unit_reserve_ns), so a call that
  * still returns after its deadline (a unit larger than any seen, a slow fast path, a clock
  * jump) overruns it by at most about one unit; such calls are counted (deadline_overruns) and
  * flagged (PKS_FLAG_DEADLINE_OVERRUN). ISR: yes. */

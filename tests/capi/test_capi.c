@@ -853,6 +853,54 @@ static int64_t timed_step(pks_controller_t* c, jumping_clock_t* k, double* now, 
 /* The reserve is robust to preemptions: a clock that jumps 50 ms once in a 200 us call leaves
  * the reserve and the next call's units as they were (the largest unit, decaying by 1/64 per
  * call, made the reserve 50 ms and the next ~250 calls searched nothing). */
+/* A timed call reads the clock before every unit that computes, and not before the units that
+ * only count (with lanes, the steps of a batch's rollouts after its first: the lanes computed
+ * them with it). Each variant this CPU runs, 20 timed calls (5 ms of a clock that ticks 1 us per
+ * read) of the long-horizon preset: the
+ * baseline (one rollout at a time) reads the clock at least once per unit; a variant with lanes
+ * spends more units than it reads the clock, by at least half of the count-only share (6 of 7
+ * rollout units at k = 7). */
+static void test_count_only_units_read_no_clock(void** s) {
+  const pks_pose_t goals[2] = {{{0.8, 0.3, -0.3}, {1.0, 0.0, 0.0, 0.0}},
+                               {{0.8, -0.3, -0.3}, {1.0, 0.0, 0.0, 0.0}}};
+  pks_cpu_variant_t v;
+  (void)s;
+  for (v = PKS_CPU_BASELINE; v < PKS_CPU_VARIANT_COUNT; ++v) {
+    pks_config_t cfg;
+    pks_controller_t* c;
+    jumping_clock_t k;
+    double now = 0.0;
+    int64_t units = 0, reads;
+    int i;
+    if (!pks_cpu_variant_supported(v)) continue;
+    memset(&k, 0, sizeof(k));
+    k.tick = 1000;
+    assert_int_equal(pks_config_default(&cfg, PKS_PRESET_PREDIKCS_LONG, "fetch_gripper"), PKS_OK);
+    cfg.cpu_variant = v;
+    cfg.port.now_ns = jumping_ns;
+    cfg.port.ctx = &k;
+    assert_int_equal(pks_init(g_a.mem, g_a.size, &cfg, &c), PKS_OK);
+    assert_int_equal(pks_set_goals(c, goals, 2), PKS_OK); /* the goal model: the lanes' */
+    reads = k.reads;
+    for (i = 0; i < 20; ++i) {
+      const pks_budget_t b = {1000000, 5000000}; /* 5 ms: ~5,000 clock reads of 1 us */
+      pks_input_t in;
+      pks_output_t out;
+      now += 0.1;
+      in = pks_input_at(kPksHomeQ, 0.05, now);
+      assert_int_equal(pks_step(c, &in, &b, &out), PKS_OK);
+      units += out.search_units;
+    }
+    reads = k.reads - reads;
+    printf("%s: %lld units, %lld clock reads in 20 timed calls\n", pks_cpu_variant_name(v),
+           (long long)units, (long long)reads);
+    if (v == PKS_CPU_BASELINE)
+      assert_true(reads >= units);
+    else
+      assert_true(2 * reads < units);
+  }
+}
+
 static void test_deadline_preemption(void** s) {
   pks_config_t cfg;
   pks_controller_t* c;
@@ -1418,6 +1466,7 @@ int main(void) {
       cmocka_unit_test(test_reentrant),
       cmocka_unit_test(test_deadline),
       cmocka_unit_test(test_deadline_preemption),
+      cmocka_unit_test(test_count_only_units_read_no_clock),
       cmocka_unit_test(test_zero_and_stale_twist),
       cmocka_unit_test(test_limits),
       cmocka_unit_test(test_near_singular),

@@ -74,6 +74,7 @@ static int64_t quantile(int64_t* v, long n, double p) {
 typedef struct {
   int64_t units_median, units_p5, units_min, over_worst_ns, over_p99_ns, reserve_ns;
   int64_t own_worst_ns, own_p99_ns;
+  double arms_per_call; /* PrediKCS arms completed per call (the search's real work) */
   long calls, overruns, preempted;
 } result_t;
 
@@ -142,6 +143,7 @@ static int run(const char* name, long calls, int cpu, result_t* r) {
   (void)pks_get_diagnostics(ctl, &d);
   r->calls = calls;
   r->reserve_ns = d.unit_reserve_ns;
+  r->arms_per_call = (double)d.arms_completed / (double)calls;
   r->units_min = quantile(g_units, calls, 0.0);
   r->units_p5 = quantile(g_units, calls, 0.05);
   r->units_median = quantile(g_units, calls, 0.5);
@@ -150,10 +152,10 @@ static int run(const char* name, long calls, int cpu, result_t* r) {
   r->own_p99_ns = calls > r->preempted ? quantile(g_over_own, calls - r->preempted, 0.99) : 0;
   r->own_worst_ns = calls > r->preempted ? quantile(g_over_own, calls - r->preempted, 1.0) : 0;
   printf("pks-bench-deadline: %-5s %ld calls of 1 ms: units per call median %lld, 5th pct %lld, "
-         "min %lld; overshoot worst %.1f us, 99th pct %.1f us; %ld flagged overruns; %ld calls "
+         "min %lld; arms per call %.1f; overshoot worst %.1f us, 99th pct %.1f us; %ld flagged overruns; %ld calls "
          "preempted, the others' overshoot worst %.1f us, 99th pct %.1f us; reserve %lld ns\n",
          name, calls, (long long)r->units_median, (long long)r->units_p5, (long long)r->units_min,
-         (double)r->over_worst_ns * 1e-3, (double)r->over_p99_ns * 1e-3, r->overruns,
+         r->arms_per_call, (double)r->over_worst_ns * 1e-3, (double)r->over_p99_ns * 1e-3, r->overruns,
          r->preempted, (double)r->own_worst_ns * 1e-3, (double)r->own_p99_ns * 1e-3,
          (long long)r->reserve_ns);
   return 0;
@@ -171,6 +173,7 @@ static void put(FILE* f, const char* prefix, const result_t* r, int last) {
           "  \"deadline_%s_units_per_call_median\": %lld,\n"
           "  \"deadline_%s_units_per_call_p5\": %lld,\n"
           "  \"deadline_%s_units_per_call_min\": %lld,\n"
+          "  \"deadline_%s_arms_per_call\": %.1f,\n"
           "  \"deadline_%s_overshoot_worst_us\": %.1f,\n"
           "  \"deadline_%s_overshoot_p99_us\": %.1f,\n"
           "  \"deadline_%s_overruns\": %ld,\n"
@@ -180,7 +183,7 @@ static void put(FILE* f, const char* prefix, const result_t* r, int last) {
           "  \"deadline_%s_overshoot_unpreempted_p99_us\": %.1f,\n"
           "  \"deadline_%s_unit_reserve_ns\": %lld%s\n",
           prefix, (long long)r->units_median, prefix, (long long)r->units_p5, prefix,
-          (long long)r->units_min, prefix, (double)r->over_worst_ns * 1e-3, prefix,
+          (long long)r->units_min, prefix, r->arms_per_call, prefix, (double)r->over_worst_ns * 1e-3, prefix,
           (double)r->over_p99_ns * 1e-3, prefix, r->overruns, prefix, r->calls, prefix,
           r->preempted, prefix, (double)r->own_worst_ns * 1e-3, prefix,
           (double)r->own_p99_ns * 1e-3, prefix, (long long)r->reserve_ns, last ? "" : ",");

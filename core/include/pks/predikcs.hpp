@@ -189,8 +189,11 @@ class PrediKCS {
   }
 
   // Spends at most `units` units of search. Returns the units spent (less only when a unit
-  // cannot be made, which does not happen once initialised). deadline_fn, if given, is asked
-  // between units and stops the search when it returns true.
+  // cannot be made, which does not happen once initialised). stop is asked before every unit
+  // that computes, and stops the search when it returns true; the units that only count (the
+  // steps of a batch's rollouts that the lanes computed with its first, counts_only()) take no
+  // time and are spent without asking it (a timed call's question is a clock read: it cost more
+  // than such a unit).
   template <class StopFn>
   std::int64_t search(std::int64_t units, Rng* rng, StopFn&& stop) {
     std::int64_t spent = 0;
@@ -198,8 +201,20 @@ class PrediKCS {
       if (stop()) break;
       run_unit(rng);
       ++spent;
+      while (spent < units && counts_only()) {  // bound: units
+        rollout_step(rng);
+        ++spent;
+      }
     }
     return spent;
+  }
+  // Whether the next unit only counts: a step of a rollout of the batch in lanes that the batch
+  // computed while stepping its first rollout, but not the step that completes the arm (that one
+  // scores it). O(1).
+  bool counts_only() const {
+    return reeval_cursor_ > count_ && work_.active && batch_.holds(work_.rollout) &&
+           batch_.steps_done() >= sz_.steps &&
+           !(work_.rollout == p_.k - 1 && work_.step == sz_.steps - 1);
   }
 
   // The nullspace target of the best arm, if any.
