@@ -36,7 +36,7 @@ FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile \
 	study-sensitivity \
 	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
@@ -196,6 +196,17 @@ bench: build
 	$(BUILD)/bin/pks-bench-run $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-deadline $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-core-run $(BUILD)/bench
+
+# Where the search's time goes, per part of a rollout step (docs/benchmarks.md): the bench built
+# with debug information and without PIE into $(PROFILE_BUILD), sampled with perf's cpu-clock.
+PROFILE_BUILD ?= build/profile
+profile:
+	@tools/deps.sh build profile
+	[ -f $(PROFILE_BUILD)/CMakeCache.txt ] || cmake -S . -B $(PROFILE_BUILD) -DCMAKE_BUILD_TYPE=Release \
+		-DCMAKE_C_FLAGS="-g -fno-omit-frame-pointer -fno-pie" -DCMAKE_CXX_FLAGS="-g -fno-omit-frame-pointer -fno-pie" \
+		-DCMAKE_EXE_LINKER_FLAGS=-no-pie -DCMAKE_POSITION_INDEPENDENT_CODE=OFF $(CMAKE_FLAGS)
+	cmake --build $(PROFILE_BUILD) -j $(JOBS) --target pks-bench-core
+	/usr/bin/python3 tools/bench-core/profile_lanes.py $(PROFILE_BUILD)/bin/pks-bench-core $(PROFILE_BUILD)/profile
 
 regen:
 	/usr/bin/python3 robots/regen.py

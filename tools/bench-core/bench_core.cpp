@@ -289,10 +289,28 @@ void write(const std::string& path, const std::string& text) {
 int main(int argc, char** argv) {
   // --search-only: the search throughput per variant alone (section 2's first part), for
   // comparing two builds back to back (docs/benchmarks.md); writes nothing.
+  // --profile VARIANT: that variant's search throughput alone, repeated, for a sampling
+  // profiler (tools/bench-core/profile_lanes.py); writes nothing.
   const bool search_only = argc == 3 && std::string(argv[2]) == "--search-only";
-  if (argc != 2 && !search_only) {
-    std::fprintf(stderr, "usage: pks-bench-core OUTDIR [--search-only]\n");
+  const bool profile = argc == 4 && std::string(argv[2]) == "--profile";
+  if (argc != 2 && !search_only && !profile) {
+    std::fprintf(stderr, "usage: pks-bench-core OUTDIR [--search-only | --profile baseline|avx2|avx512]\n");
     return 2;
+  }
+  if (profile) {
+    pks_cpu_variant_t v = PKS_CPU_AUTO;
+    for (int k = PKS_CPU_BASELINE; k < PKS_CPU_VARIANT_COUNT; ++k)
+      if (std::string(argv[3]) == pks_cpu_variant_name(k)) v = k;
+    if (v == PKS_CPU_AUTO || !pks_cpu_variant_supported(v)) {
+      std::fprintf(stderr, "pks-bench-core: variant '%s' is unknown or this CPU lacks it\n", argv[3]);
+      return 2;
+    }
+    for (int rep = 0; rep < 10; ++rep) {  // 10 x 7 searches of 400,000 units
+      double a = 0.0, st = 0.0;
+      capi_throughput(v, &a, &st);
+      std::printf("PrediKCS search, %s variant: %.0f arms/s, %.0f rollout steps/s\n", argv[3], a, st);
+    }
+    return 0;
   }
   const std::string out = argv[1];
   Json j;

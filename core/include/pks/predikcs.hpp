@@ -202,6 +202,16 @@ class PrediKCS {
       run_unit(rng);
       ++spent;
       while (spent < units && counts_only()) {  // bound: units
+        // All but the last of this rollout's remaining steps at once (what finish_step counts
+        // for each); the last goes through rollout_step: it ends the rollout, maybe the batch.
+        std::int64_t bulk = sz_.steps - 1 - work_.step;
+        if (bulk > units - spent) bulk = units - spent;
+        if (bulk > 0) {
+          work_.step += static_cast<int>(bulk);
+          stats_.rollout_steps += static_cast<std::uint64_t>(bulk);
+          spent += bulk;
+          continue;
+        }
         rollout_step(rng);
         ++spent;
       }
