@@ -213,13 +213,16 @@ void test_lane_helpers(void** state) {
     if (it % 97 == 0) x[2] = kPi;  // the range test's edges
     if (it % 89 == 0) x[3] = -kPi;
     // atan2's special cases: signed zeros, ratios beyond 2^60 either way, the interval edges.
-    const double special[] = {0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 0.4375, 0.6875, 1.1875, 2.4375, -1.0};
+    // NaN and infinities too (atan2's guards run only where some lane needs one).
+    const double special[] = {0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 0.4375, 0.6875, 1.1875, 2.4375, -1.0,
+                              NAN, HUGE_VAL, -HUGE_VAL};
+    constexpr int kSpecial = sizeof(special) / sizeof(special[0]);
     if (it % 5 == 0) {
-      x[4] = special[it % 11];
-      y[5] = special[(it / 5) % 11];
-      x[6] = special[(it / 7) % 11];
-      y[6] = special[(it / 3) % 11];
-      y[7] = x[7] * special[(it / 11) % 11];
+      x[4] = special[it % kSpecial];
+      y[5] = special[(it / 5) % kSpecial];
+      x[6] = special[(it / 7) % kSpecial];
+      y[6] = special[(it / 3) % kSpecial];
+      y[7] = x[7] * special[(it / 11) % kSpecial];
     }
     const V vx = lanes::load(x), vy = lanes::load(y);
     const V w = lanes::wrap_angle(vx), a = lanes::vabs(vx), s = lanes::vsqrt(lanes::vabs(vy));
