@@ -91,9 +91,9 @@ inline VecN<N> jacobian_transpose_times(const Jacobian<N>& J, const Vec6& y) {
 // factor) and for lanes (LaneOps::factor: the rollout lanes, PrediKCT's leaves). Fixed trip
 // counts, unrolled completely (g++ leaves the triangular loops rolled, which cost ~20% of the
 // factorization in loop control and address arithmetic; the inner sum rolled cost as much
-// again on a Cortex-M7); unrolling keeps each sum's order: the same bits. A is written only
-// after all of J is read: no store between the loads, so each entry of J is loaded once.
-// Cost: 21 N multiply-adds.
+// again on a Cortex-M7); unrolling keeps each sum's order: the same bits. A is the caller's
+// local (PseudoInverse copies it into its kept J J^T afterwards), so no store between the
+// sums can alias J. Cost: 21 N multiply-adds.
 template <int N, class T>
 inline void gram6(const double* J, T (&A)[6][6]) {
 #pragma GCC unroll 6
