@@ -207,8 +207,7 @@ class PrediKCS {
         std::int64_t bulk = sz_.steps - 1 - work_.step;
         if (bulk > units - spent) bulk = units - spent;
         if (bulk > 0) {
-          work_.step += static_cast<int>(bulk);
-          stats_.rollout_steps += static_cast<std::uint64_t>(bulk);
+          count_steps(static_cast<int>(bulk));
           spent += bulk;
           continue;
         }
@@ -618,11 +617,16 @@ class PrediKCS {
     finish_step();
   }
 
+  // Counts n rollout steps of the arm in progress that do not complete its rollout (the one
+  // place the step counters advance; a new rollout resets work_.step). O(1).
+  void count_steps(int n) {
+    stats_.rollout_steps += static_cast<std::uint64_t>(n);
+    work_.step += n;
+  }
   // Counts one rollout step of the arm in progress; completes the rollout and the arm.
   void finish_step() {
     Arm& a = arms_[work_.slot];
-    ++stats_.rollout_steps;
-    ++work_.step;
+    count_steps(1);
     if (work_.step < sz_.steps) return;
     // Rollout done.
     ++stats_.rollouts;
