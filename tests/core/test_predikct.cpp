@@ -5,8 +5,7 @@
 // what predikct.hpp computed before it shared work between nodes. The shared-work tree must give
 // the same joint velocity, the same nullspace vector, the same pool use and leave the generator in
 // the same state, bit for bit, over random states, commands, operator models, tree shapes and
-// damping settings, singular configurations included. Also: the pool's bounds, and the lane
-// manipulability against PseudoInverse.
+// damping settings, singular configurations included. Also: the pool's bounds.
 //
 // Usage: test_predikct [decisions]   (default 2000)
 #include <cmath>
@@ -158,8 +157,6 @@ class ReferenceTree {
   int nodes_used_ = 0, cands_used_ = 0;
 };
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
 template <int N>
 bool same_bits(const VecN<N>& a, const VecN<N>& b) {
   return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
@@ -308,37 +305,6 @@ void test_pool_bounds(void** state) {
   assert_int_equal(PrediKCT<ProfileDesktop>::kMaxStates, 130);
 }
 
-// The lanes' sqrt(det(J J^T)) equals PseudoInverse::factor(J, 0.0) + manipulability() bit for
-// bit, full-rank and rank-deficient J alike.
-void test_lane_manipulability(void** state) {
-  (void)state;
-  using T = PrediKCT<ProfileDesktop>;
-  constexpr int N = 7;
-  std::unique_ptr<T> tree(new T());
-  std::mt19937_64 gen(77);
-  std::normal_distribution<double> n01;
-  int zeros = 0;
-  for (int it = 0; it < 20000; ++it) {
-    Jacobian<N> J[T::kLanes];
-    const int nl = 1 + it % T::kLanes;
-    for (int l = 0; l < nl; ++l) {
-      for (int k = 0; k < 6 * N; ++k) J[l].data()[k] = n01(gen);
-      if (it % 7 == 3) J[l].row(2) = J[l].row(1) * 2.0;      // rank 5
-      if (it % 11 == 5) J[l].setZero();                       // rank 0
-      if (it % 13 == 6) J[l].row(4) = J[l].row(0) * 1e-9;     // nearly rank 5
-    }
-    double m[T::kLanes];
-    tree->lane_manipulability(J, nl, m);
-    for (int l = 0; l < nl; ++l) {
-      PseudoInverse<N> P;
-      P.factor(J[l], 0.0);
-      assert_true(same_bits(m[l], P.manipulability()));
-      if (m[l] == 0.0) ++zeros;
-    }
-  }
-  assert_true(zeros > 0);  // the failing factorizations were exercised
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -347,7 +313,6 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_same_as_reference_desktop),
       cmocka_unit_test(test_same_as_reference_mcu),
       cmocka_unit_test(test_pool_bounds),
-      cmocka_unit_test(test_lane_manipulability),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -143,6 +143,18 @@ inline auto ldl6(const T (&A)[6][6], T (&L)[6][6], T (&d)[6], T (&inv_d)[6]) {
   return ok;
 }
 
+// sqrt(det(J J^T + damping2 I)) from ldl6's pivots: their product in column order, then the
+// square root. The one definition for a double (PseudoInverse::manipulability, PrediKCT's
+// states) and for lanes (the rollout lanes, PrediKCT's leaves); the callers give 0 where the
+// factorization failed. Cost 6 multiplications and one sqrt.
+template <class T>
+inline T ldl6_manipulability(const T (&d)[6]) {
+  T m = lanes::splat<T>(1.0);
+#pragma GCC unroll 6
+  for (int c = 0; c < 6; ++c) m *= d[c];  // bound: 6
+  return lanes::vsqrt(m);
+}
+
 // (L D L^T)^-1 b by forward and back substitution with ldl6's factor (L's strictly lower part,
 // entry (r, k) at 6 r + k, and inv_d), read as doubles through lanes::at: a double's arrays
 // (PseudoInverse, PrediKCT's states) or lanes stored [entry][lane] (the rollout lanes). The one
@@ -329,11 +341,16 @@ class PseudoInverse {
   }
 
   // sqrt(det(J J^T + damping2 I)) = sqrt of the product of D's diagonal. Cost 6 + one sqrt.
-  double manipulability() const {
-    if (!ok_) return 0.0;
-    double m = 1.0;
-    for (int c = 0; c < 6; ++c) m *= d_[c];  // bound: 6
-    return std::sqrt(m);
+  double manipulability() const { return ok_ ? ldl6_manipulability<double>(d_) : 0.0; }
+
+  // The factor's strictly lower L and inv_d (zeros where it failed: the solves then return 0)
+  // into a caller's arrays, for a factor kept beside its J elsewhere (PrediKCT's tree states),
+  // read back by ldl6_solve. L's upper triangle is not written.
+  void copy_factor(double (&L)[6][6], double (&inv_d)[6]) const {
+    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
+      for (int k = 0; k < r; ++k) L[r][k] = L_[r][k];  // bound: r
+      inv_d[r] = inv_d_[r];
+    }
   }
 
  private:
@@ -446,9 +463,8 @@ Jacobian<N> jacobian_derivative(const Jacobian<N>& J, const JointType* types, in
 //   prismatic j:                                                 v_j . sum_{i<j} (Wv_i x w_i)
 // (v, w: linear and angular parts of J's columns), i.e. suffix and prefix sums: O(N) after the
 // N solves for W, instead of N dense dJ matrices. Returns zero where m = 0.
-// The part after the solves is manipulability_gradient_combine(), shared with PrediKCT, which
-// solves for W with its own factorization of each tree state (the same operations, so the same
-// bits).
+// The solves and what follows are manipulability_gradient_of() (P's undamped factor), which
+// PrediKCT calls on each tree state's factorization.
 // Cost: one factor(), N solve6(), ~30 N flops.
 //
 // combine: g from W_i = (J J^T)^-1 J_i (column i of J; W is overwritten) and m > 0.
@@ -478,19 +494,30 @@ template <int N>
   }
 }
 
+// The gradient at P's J (P.jacobian()) from P's undamped factorization of it: the N solves for
+// W (scratch), then the combine; zero where the factorization failed or m = 0. The one
+// definition for manipulability_gradient() and PrediKCT's tree states, which keep the factor.
+template <int N>
+void manipulability_gradient_of(const PseudoInverse<N>& P, const JointType* types, Vec6 (&W)[N],
+                                VecN<N>* g) {
+  g->setZero();
+  const double m = P.manipulability();  // 0 where the factorization failed
+  if (!(m > 0.0)) return;
+  const Jacobian<N>& J = P.jacobian();
+  for (int i = 0; i < N; ++i) W[i] = P.solve6(J.col(i));  // bound: N columns
+  manipulability_gradient_combine<N>(J, W, m, types, g);
+}
+
 // Not inlined: its factorization stays out of the caller's frame (stack budget).
 template <int N>
 [[gnu::noinline]] VecN<N> manipulability_gradient(const Jacobian<N>& J, const JointType* types,
                                                   double* m_out = nullptr) {
   PseudoInverse<N> P;
-  VecN<N> g = VecN<N>::Zero();
-  const bool ok = P.factor(J, 0.0);
-  const double m = ok ? P.manipulability() : 0.0;
-  if (m_out) *m_out = m;
-  if (!ok || !(m > 0.0)) return g;
+  VecN<N> g;
+  P.factor(J, 0.0);
+  if (m_out) *m_out = P.manipulability();
   Vec6 W[N];
-  for (int i = 0; i < N; ++i) W[i] = P.solve6(J.col(i));  // bound: N columns
-  manipulability_gradient_combine<N>(J, W, m, types, &g);
+  manipulability_gradient_of<N>(P, types, W, &g);
   return g;
 }
 

@@ -14,17 +14,18 @@
 // entry holding its FK, J, the LDL^T of J J^T (+ lambda^2 I near a singularity) and the gradient
 // of eqs. 3-4: computed once, reused by all |U| MC children and all their candidates. A leaf
 // candidate's next state needs only the pose and the manipulability. The ideal pose of eq. 14
-// depends on the MC node alone. Independent work is done side by side in lanes (the lane index
-// innermost, so that the dependency chains of a 6x6 factorization or a substitution overlap): the
-// |Q| next states of an MC node are factored together, the N solves of a gradient together, and
-// in the last layer, where no random draw depends on a next state, the |Q| solves of eq. 2 too.
-// The factorization and solves repeat PseudoInverse's operations in the same order, and the
-// random draws come in the order of a plain breadth-first build, so the result equals that
-// build's (the version before this one, tests/core/test_predikct.cpp) bit for bit.
+// depends on the MC node alone. The factorizations, solves and gradients are PseudoInverse's
+// and manipulability_gradient's own code (one definition: a state's factor is computed in a
+// PseudoInverse and copied into the pool), and the random draws come in the order of a plain
+// breadth-first build, so the result equals that build's bit for bit
+// (tests/core/test_predikct.cpp). On the desktop profile the last layer, where no random draw
+// depends on a next state, runs kLanes candidates side by side in rollout lanes
+// (leaves_in_lanes: the same templates on lanes::V, the same bits).
 //
-// Stack: everything larger than a few scalars lives in this object (the pool and the lanes'
-// scratch), and the work is split into non-inlined steps, so that the deepest call below
-// decide() is a few small frames plus the robot's generated FK+J (embedded/run.py reports it).
+// Stack: everything larger than a few scalars lives in this object (the pool, the
+// factorization at hand, the leaves' lanes), and the work is split into non-inlined steps, so
+// that the deepest call below decide() is a few small frames plus the robot's generated FK+J
+// (embedded/run.py reports it).
 #pragma once
 
 #include <cmath>
@@ -94,8 +95,7 @@ class PrediKCT {
     root.v = v;
     root.z = z_prev_;
     kinematics(root.q, &root.pose, &root.J);
-    lane_.state[0] = 0;
-    factor_states(1);
+    factor_state(&root);
     states_used_ = 1;
     McNode& r = mc_[0];
     r.u = u;
@@ -129,20 +129,8 @@ class PrediKCT {
   int candidates_used() const { return cands_used_; }
   int states_used() const { return states_used_; }
 
-  // sqrt(det(J J^T)) as the tree computes it for |Q| Jacobians side by side; for tests, which
-  // compare it with PseudoInverse::factor(J, 0.0) + manipulability() bit for bit.
-  void lane_manipulability(const Jacobian<N>* J, int n, double* m) {
-    if (n < 1 || n > kLanes) return;  // m untouched
-    for (int l = 0; l < n; ++l) lane_.J[l] = J[l];  // bound: kLanes
-    for (int l = 0; l < n; ++l) lane_.Jp[l] = &lane_.J[l];  // bound: kLanes
-    gram(n);
-    ldl(nullptr);
-    for (int l = 0; l < n; ++l) m[l] = lane_.m[l];  // bound: kLanes
-  }
-  static constexpr int kLanes = Profile::kMaxBranchQ;
 
  private:
-  static constexpr int kRhs = N > kLanes ? N : kLanes;
   // A tree state with children (the pool's large entries): the state, FK, J and the LDL^T of
   // J J^T + lambda^2 I (PseudoInverse's factorization, the same operations).
   struct State {
@@ -165,23 +153,11 @@ class PrediKCT {
     double value;         // reward + the UP node's value (eqs. 5-6)
     int first_child;      // its UP node's first MC child, -1 for a leaf
   };
-  // Up to |Q| candidates of one MC node side by side (lane c = candidate c), with the lane index
-  // innermost so that the lanes' independent dependency chains overlap (and vectorize).
-  struct LaneScratch {
-    Vec z[kLanes], q[kLanes], qdot[kLanes];
-    Vec v;                      // the plant's next velocity at a leaf (unused)
-    Pose pose[kLanes];
-    Jacobian<N> J[kLanes];      // the leaves' J
-    const Jacobian<N>* Jp[kLanes];
-    int state[kLanes];          // the inner candidates' next states
-    double A[6][6][kLanes];     // lower triangle of J J^T
-    double L[6][6][kLanes];     // strictly lower part used
-    double d[6][kLanes];
-    double inv_d[6][kLanes];
-    double damping2[kLanes];
-    bool ok[kLanes];
-    double m[kLanes];
-    double B[6][kRhs], X[6][kRhs];  // right-hand sides and solutions of solve6_many
+  // A leaf candidate's next state: only its pose and manipulability are used (its J is
+  // factored in place in P_).
+  struct Leaf {
+    Vec z, q, v, qdot;
+    Pose pose;
   };
 
   // FK and J at q, written in place (the pose and J of Chain::kinematics, without its local
@@ -197,71 +173,56 @@ class PrediKCT {
   }
 
   // The |Q| candidates of an MC node above the last layer, in candidate order: z (eqs. 3-4),
-  // eq. 2, the plant, FK at the next state (a new entry of the pool) and the UP node's |U|
-  // sampled commands (section 3.1.2), which need only that pose. Then, with no random draw
-  // left, the |Q| next states are factored side by side, and the rewards follow.
+  // eq. 2, the plant, FK and the factorization at the next state (a new entry of the pool), its
+  // reward, and the UP node's |U| sampled commands (section 3.1.2), which need only its pose.
   [[gnu::noinline]] void inner_node(int i, const OpModel& op, Rng* rng) {
     const McNode& node = mc_[i];
     const State& s = states_[node.state];
-    const int bq = p_.branch_q;
-    const int first = cands_used_;
-    for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
+    for (int c = 0; c < p_.branch_q; ++c) {  // bound: kMaxBranchQ
       const int si = states_used_++;
       State& next = states_[si];
-      lane_.state[c] = si;
+      Vec qdot;
       draw_z(s, c, &next.z, rng);
-      move(node, s, next.z, &next.q, &next.v, &lane_.qdot[c]);
+      move(node, s, next.z, &next.q, &next.v, &qdot);
       kinematics(next.q, &next.pose, &next.J);
+      const double m = factor_state(&next);
       if (node.layer == 0) {
         root_z_[c] = next.z;
-        root_qdot_[c] = lane_.qdot[c];
+        root_qdot_[c] = qdot;
       }
       Cand& cd = cand_[cands_used_++];
+      cd.reward = reward(s, qdot, next.q, next.pose, m);
       cd.first_child = nodes_used_;
       sample_commands(si, node.layer + 1, op, rng);
     }
-    factor_states(bq);
-    for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
-      const State& next = states_[lane_.state[c]];
-      cand_[first + c].reward = reward(s, lane_.qdot[c], next.q, next.pose, lane_.m[c]);
-    }
   }
 
-  // The |Q| candidates of an MC node in the last layer. Nothing random happens between their z
-  // draws (no UP nodes follow), so the draws come first, in candidate order as above; then the
-  // |Q| solves of eq. 2 side by side, the plant and FK per candidate, and the |Q|
-  // manipulabilities (their J's only use) side by side.
+  // The |Q| candidates of an MC node in the last layer, in candidate order: z, eq. 2, the
+  // plant, FK and the manipulability (its J's only use) at the next state, and the reward.
   [[gnu::noinline]] void leaf_node(int i, Rng* rng) {
     const McNode& node = mc_[i];
     const State& s = states_[node.state];
-    const int bq = p_.branch_q;
-    for (int c = 0; c < bq; ++c) draw_z(s, c, &lane_.z[c], rng);  // bound: kMaxBranchQ
-    solve_lanes(s, node.u, bq);
-    for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
-      lane_.q[c] = s.q;
-      lane_.v = s.v;
-      plant_step_closed<N>(plant_, lane_.qdot[c], layer_dt_, &lane_.q[c], &lane_.v);
-      kinematics(lane_.q[c], &lane_.pose[c], &lane_.J[c]);
-      lane_.Jp[c] = &lane_.J[c];
-    }
-    gram(bq);
-    ldl(nullptr);
-    for (int c = 0; c < bq; ++c) {  // bound: kMaxBranchQ
+    Leaf& f = leaf_;
+    for (int c = 0; c < p_.branch_q; ++c) {  // bound: kMaxBranchQ
+      draw_z(s, c, &f.z, rng);
+      move(node, s, f.z, &f.q, &f.v, &f.qdot);
+      kinematics(f.q, &f.pose, P_.jacobian_to_fill());
+      P_.factor_in_place(0.0);
       Cand& cd = cand_[cands_used_++];
-      cd.reward = reward(s, lane_.qdot[c], lane_.q[c], lane_.pose[c], lane_.m[c]);
+      cd.reward = reward(s, f.qdot, f.q, f.pose, P_.manipulability());
       cd.first_child = -1;
       if (node.layer == 0) {
-        root_z_[c] = lane_.z[c];
-        root_qdot_[c] = lane_.qdot[c];
+        root_z_[c] = f.z;
+        root_qdot_[c] = f.qdot;
       }
     }
   }
 
-  // leaf_node() for MC nodes first .. nodes_used_-1 (the last layer, in order), with the plant,
-  // FK+J, manipulability and reward of kLanes candidates at a time (pks/rollout_lanes.hpp's
-  // LaneOps: each lane the scalar operations). The z draws and eq. 2 stay scalar and in
-  // leaf_node's order, so the rng and every value are leaf_node's. Cost: per candidate one
-  // scalar solve and 1/kLanes of the lane work.
+  // leaf_node() for MC nodes first .. nodes_used_-1 (the last layer, in order), with eq. 2, the
+  // plant, FK+J, manipulability and reward of kLanes candidates at a time (the scalar code's
+  // templates on lanes::V, and pks/rollout_lanes.hpp's LaneOps: each lane the scalar
+  // operations). The z draws stay scalar and in leaf_node's order, so the rng and every value
+  // are leaf_node's. Cost: per candidate its z draw and 1/kLanes of the lane work.
   [[gnu::noinline]] void leaves_in_lanes(int first, Rng* rng) {
     if constexpr (Profile::kRolloutLanes) {
       const int bq = p_.branch_q;
@@ -317,53 +278,29 @@ class PrediKCT {
         for (int k = 0; k < 6; ++k) L.u[k][l] = L.u[k][0];  // bound: 6
         L.state[l] = L.state[0];
       }
-      // eq. 2 as move() computes it, z + J^T A^-1 (u - J z), with each lane's state's J and
-      // factor (gathered).
-      double g[6 * N + 21 + 6][W];  // J, the strictly lower L (row by row), inv_d
+      // eq. 2 as move() computes it (the one definition, ldl6_solve_with_nullspace), with each
+      // lane's state's J and factor gathered [entry][lane] (L's strictly lower part only).
+      alignas(lanes::kAlign) double Jg[6 * N][W];
+      alignas(lanes::kAlign) double Lg[36][W];
+      alignas(lanes::kAlign) double ig[6][W];
       for (int l = 0; l < W; ++l) {  // bound: kLanes
         const State& s = states_[L.state[l]];
-        for (int i = 0; i < 6 * N; ++i) g[i][l] = s.J.data()[i];  // bound: 6N
-        int e = 6 * N;
-        for (int r = 0; r < 6; ++r)  // bound: 6
-          for (int k = 0; k < r; ++k) g[e++][l] = s.L[r][k];  // bound: r
-        for (int r = 0; r < 6; ++r) g[6 * N + 15 + r][l] = s.inv_d[r];  // bound: 6
+        for (int i = 0; i < 6 * N; ++i) Jg[i][l] = s.J.data()[i];  // bound: 6N
+        for (int r = 0; r < 6; ++r) {  // bound: 6
+          for (int k = 0; k < r; ++k) Lg[6 * r + k][l] = s.L[r][k];  // bound: r
+          ig[r][l] = s.inv_d[r];
+        }
       }
-      V Js[6 * N], Ls[6][6], inv_ds[6], z[N];
-      for (int i = 0; i < 6 * N; ++i) Js[i] = lanes::load(g[i]);  // bound: 6N
-      {
-        int e = 6 * N;
-        for (int r = 0; r < 6; ++r)  // bound: 6
-          for (int k = 0; k < r; ++k) Ls[r][k] = lanes::load(g[e++]);  // bound: r
-      }
-      for (int r = 0; r < 6; ++r) inv_ds[r] = lanes::load(g[6 * N + 15 + r]);  // bound: 6
+      V u[6], z[N], qdot[N];
+      for (int k = 0; k < 6; ++k) u[k] = lanes::load(L.u[k]);  // bound: 6
       for (int j = 0; j < N; ++j) z[j] = lanes::load(L.z[j]);  // bound: N joints
-      V y[6], x[6];
-      for (int r = 0; r < 6; ++r) {  // bound: 6 rows: forward substitution on u - J z
-        V t[N];
-        for (int k = 0; k < N; ++k) t[k] = Js[6 * k + r] * z[k];  // bound: N
-        V acc = lanes::load(L.u[r]) - lanes::Halves<0, N>::of(t);
-        for (int k = 0; k < r; ++k) acc -= Ls[r][k] * y[k];  // bound: r
-        y[r] = acc;
-      }
-      for (int r = 5; r >= 0; --r) {  // bound: 6
-        V acc = y[r] * inv_ds[r];
-        for (int k = r + 1; k < 6; ++k) acc -= Ls[k][r] * x[k];  // bound: 5 - r
-        x[r] = acc;
-      }
-      V qdot[N];
-      for (int j = 0; j < N; ++j) {  // bound: N joints
-        V t[6];
-        for (int r = 0; r < 6; ++r) t[r] = Js[6 * j + r] * x[r];  // bound: 6
-        qdot[j] = z[j] + lanes::Halves<0, 6>::of(t);
-      }
+      ldl6_solve_with_nullspace<N, V>(&Jg[0][0], &Lg[0][0], &ig[0][0], u, z, qdot);
       Ops::plant(plant_, layer_dt_, qdot, L.q, L.v);
       chain_->model()->fk_jacobian_lanes(&L.q[0][0], &L.pos[0][0], &L.R[0][0], &L.J[0][0]);
       V Lf[6][6], d[6], inv_d[6];
       lanes::Mask ok;
       Ops::factor(&L.J[0][0], lanes::splat(0.0), Lf, d, inv_d, &ok);
-      V prod = lanes::splat(1.0);
-      for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
-      const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
+      const V m = lanes::select(ok, ldl6_manipulability<V>(d), lanes::splat(0.0));
       V pn[3], Rn[9], ip[3], iR[9];
       for (int k = 0; k < 3; ++k) {  // bound: 3
         pn[k] = lanes::load(L.pos[k]);
@@ -414,31 +351,6 @@ class PrediKCT {
     }
   }
 
-  // (J J^T + lambda^2 I)^-1 b for the K columns of lane_.B into lane_.X, with state s's factor:
-  // PseudoInverse::solve6's operations per column, the columns innermost.
-  template <int K>
-  void solve6_many(const State& s) {
-    const auto& B = lane_.B;
-    auto& X = lane_.X;
-    double y[6][K];
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      double acc[K];
-      for (int i = 0; i < K; ++i) acc[i] = B[r][i];  // bound: K
-      for (int k = 0; k < r; ++k) {  // bound: r
-        for (int i = 0; i < K; ++i) acc[i] -= s.L[r][k] * y[k][i];  // bound: K
-      }
-      for (int i = 0; i < K; ++i) y[r][i] = acc[i];  // bound: K
-    }
-    for (int r = 5; r >= 0; --r) {  // bound: 6
-      double acc[K];
-      for (int i = 0; i < K; ++i) acc[i] = y[r][i] * s.inv_d[r];  // bound: K
-      for (int k = r + 1; k < 6; ++k) {  // bound: 5 - r
-        for (int i = 0; i < K; ++i) acc[i] -= s.L[k][r] * X[k][i];  // bound: K
-      }
-      for (int i = 0; i < K; ++i) X[r][i] = acc[i];  // bound: K
-    }
-  }
-
   // eq. 2 as PseudoInverse::solve_with_nullspace computes it, z + J^T A^-1 (u - J z) (the one
   // definition, ldl6_solve_with_nullspace), and one plant step from s into (q, v).
   [[gnu::noinline]] void move(const McNode& node, const State& s, const Vec& z, Vec* q, Vec* v,
@@ -450,127 +362,20 @@ class PrediKCT {
     plant_step_closed<N>(plant_, *qdot, layer_dt_, q, v);
   }
 
-  // eq. 2 (as in move()) for the leaves' lane_.z[0..nl) side by side into lane_.qdot.
-  [[gnu::noinline]] void solve_lanes(const State& s, const Vec6& u, int nl) {
-    for (int c = 0; c < kLanes; ++c) {  // bound: kLanes
-      const Vec6 r = u - s.J * lane_.z[c < nl ? c : 0];
-      for (int k = 0; k < 6; ++k) lane_.B[k][c] = r(k);  // bound: 6
-    }
-    solve6_many<kLanes>(s);
-    for (int c = 0; c < nl; ++c) {  // bound: kLanes
-      Vec6 y;
-      for (int k = 0; k < 6; ++k) y(k) = lane_.X[k][c];  // bound: 6
-      lane_.qdot[c] = lane_.z[c] + s.J.transpose() * y;
-    }
-  }
-
-  // A = J J^T (lower triangle) for lanes [0, nl) from lane_.Jp; lanes >= nl repeat lane 0.
-  // PseudoInverse::factor's operations.
-  [[gnu::noinline]] void gram(int nl) {
-    constexpr int W = kLanes;
-    LaneScratch& t = lane_;
-    for (int l = nl; l < W; ++l) t.Jp[l] = t.Jp[0];  // bound: W lanes
-    for (int r = 0; r < 6; ++r) {  // bound: 6 rows
-      for (int c = 0; c <= r; ++c) {  // bound: r + 1 columns
-        double acc[W];
-        for (int l = 0; l < W; ++l) acc[l] = 0.0;  // bound: W lanes
-        for (int k = 0; k < N; ++k) {  // bound: N
-          for (int l = 0; l < W; ++l) acc[l] += (*t.Jp[l])(r, k) * (*t.Jp[l])(c, k);  // bound: W
-        }
-        for (int l = 0; l < W; ++l) t.A[r][c][l] = acc[l];  // bound: W lanes
-      }
-    }
-  }
-
-  // LDL^T of A + diag(damping2) per lane (PseudoInverse::factor's operations; damping2 null:
-  // zero), and m = sqrt(prod D) (0 where A + damping2 is not numerically positive definite).
-  [[gnu::noinline]] void ldl(const double* damping2) {
-    constexpr int W = kLanes;
-    LaneScratch& t = lane_;
-    for (int l = 0; l < W; ++l) t.ok[l] = true;  // bound: W lanes
-    for (int c = 0; c < 6; ++c) {  // bound: 6 columns
-      double d[W];
-      for (int l = 0; l < W; ++l) d[l] = t.A[c][c][l] + (damping2 ? damping2[l] : 0.0);  // bound: W
-      for (int k = 0; k < c; ++k) {  // bound: c
-        for (int l = 0; l < W; ++l) d[l] -= t.L[c][k][l] * t.L[c][k][l] * t.d[k][l];  // bound: W
-      }
-      for (int l = 0; l < W; ++l) {  // bound: W lanes
-        t.ok[l] = t.ok[l] && d[l] > 0.0;
-        t.d[c][l] = d[l];
-        t.inv_d[c][l] = 1.0 / d[l];
-      }
-      for (int r = c + 1; r < 6; ++r) {  // bound: 5 - c rows
-        double acc[W];
-        for (int l = 0; l < W; ++l) acc[l] = t.A[r][c][l];  // bound: W lanes
-        for (int k = 0; k < c; ++k) {  // bound: c
-          for (int l = 0; l < W; ++l) acc[l] -= t.L[r][k][l] * t.L[c][k][l] * t.d[k][l];  // bound: W
-        }
-        for (int l = 0; l < W; ++l) t.L[r][c][l] = acc[l] * t.inv_d[c][l];  // bound: W lanes
-      }
-    }
-    for (int l = 0; l < W; ++l) {  // bound: W lanes
-      double m = 1.0;
-      for (int c = 0; c < 6; ++c) m *= t.d[c][l];  // bound: 6
-      t.m[l] = t.ok[l] ? std::sqrt(m) : 0.0;
-    }
-  }
-
-  // The states lane_.state[0..nl) (their J from FK): the undamped LDL^T (its m is the reward's
-  // R2), the gradient from it, then the damping of Chain::evaluate (lambda^2 = damping_max^2
-  // (1 - m/m0)^2 below m0) where it applies; the final factor is stored in each state. Equal,
-  // bit for bit, to Chain::evaluate and manipulability_gradient() per state. lane_.m keeps
-  // the undamped m.
-  [[gnu::noinline]] void factor_states(int nl) {
-    LaneScratch& t = lane_;
-    for (int l = 0; l < nl; ++l) t.Jp[l] = &states_[t.state[l]].J;  // bound: kLanes
-    gram(nl);
-    ldl(nullptr);
-    double m[kLanes];
-    for (int l = 0; l < kLanes; ++l) m[l] = t.m[l];  // bound: kLanes
-    bool damp = false;
+  // The factorization of state s (its J from FK), as Chain::evaluate and
+  // manipulability_gradient() compute it, with PseudoInverse's one definition: the undamped
+  // LDL^T of J J^T (its m is the reward's R2), the gradient of eqs. 3-4 from it (only when
+  // |Q| > 1 draws use it), then Nakamura-Hanafusa damping (lambda^2 = damping_max^2
+  // (1 - m/m0)^2 below m0) where it applies; the final factor is stored in s. Returns the
+  // undamped m. Cost: one factor(), N solves, and a second LDL^T near a singularity.
+  [[gnu::noinline]] double factor_state(State* s) {
+    P_.factor(s->J, 0.0);
+    const double m = P_.manipulability();
+    if (p_.branch_q > 1) manipulability_gradient_of<N>(P_, chain_->types(), w_, &s->grad);
     const double m0 = p_.damping_manip_threshold, dmax = p_.damping_max;
-    for (int l = 0; l < nl; ++l) {  // bound: kLanes
-      State& s = states_[t.state[l]];
-      store_factor(l, &s);
-      if (p_.branch_q > 1) gradient(l, &s);
-      t.damping2[l] = 0.0;
-      if (damping_applies(m[l], dmax, m0)) {
-        t.damping2[l] = damping_lambda2(m[l], dmax, m0);
-        damp = true;
-      }
-    }
-    if (damp) {
-      // Every lane refactored, with 0 for the undamped ones (A + 0.0 == A: the same factor).
-      for (int l = nl; l < kLanes; ++l) t.damping2[l] = 0.0;  // bound: kLanes
-      ldl(t.damping2);
-      for (int l = 0; l < nl; ++l) store_factor(l, &states_[t.state[l]]);  // bound: kLanes
-    }
-    for (int l = 0; l < kLanes; ++l) t.m[l] = m[l];  // bound: kLanes
-  }
-
-  // Lane l's factor into s; zeros where it failed, as PseudoInverse::factor leaves them (the
-  // solves then return 0).
-  void store_factor(int l, State* s) const {
-    const bool ok = lane_.ok[l];
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      for (int k = 0; k < r; ++k) s->L[r][k] = ok ? lane_.L[r][k][l] : 0.0;  // bound: r
-      s->inv_d[r] = ok ? lane_.inv_d[r][l] : 0.0;
-    }
-  }
-
-  // manipulability_gradient() at state s from lane l's undamped factor (stored in s): the N
-  // solves for W side by side, then manipulability_gradient_combine.
-  [[gnu::noinline]] void gradient(int l, State* s) {
-    s->grad.setZero();
-    if (!lane_.ok[l] || !(lane_.m[l] > 0.0)) return;
-    for (int r = 0; r < 6; ++r) {  // bound: 6
-      for (int i = 0; i < N; ++i) lane_.B[r][i] = s->J(r, i);  // bound: N
-    }
-    solve6_many<N>(*s);
-    for (int i = 0; i < N; ++i) {  // bound: N
-      for (int r = 0; r < 6; ++r) w_[i](r) = lane_.X[r][i];  // bound: 6
-    }
-    manipulability_gradient_combine<N>(s->J, w_, lane_.m[l], chain_->types(), &s->grad);
+    if (damping_applies(m, dmax, m0)) P_.refactor(damping_lambda2(m, dmax, m0));
+    P_.copy_factor(s->L, s->inv_d);
+    return m;
   }
 
   // transition_reward() with the node's ideal pose (the same terms in the same order), plus the
@@ -658,7 +463,8 @@ class PrediKCT {
   typename std::conditional<Profile::kRolloutLanes, LeafLanes, NoLeafLanes>::type leaves_;
   // Scratch.
   Pose ideal_;                     // of the MC node being expanded
-  LaneScratch lane_;
+  PseudoInverse<N> P_;             // the factorization of the state or leaf at hand
+  Leaf leaf_;                      // the last layer's candidate at hand (without lanes)
   Vec6 w_[N];                      // the gradient's W = (J J^T)^-1 J
 };
 
