@@ -16,6 +16,7 @@
 #include "pks/controller.hpp"
 #include "pks/lanes.hpp"
 #include "pks/rollout_lanes.hpp"
+#include "pks/voronoi.hpp"
 #include "pks_robots/fetch_gripper.hpp"
 #include "pks_robots/kinova_gen3.hpp"
 
@@ -196,6 +197,72 @@ void test_kinova_continuous_joints(void** state) {
   compare(c, 105);
 }
 
+// VOO's cell test: the lane scan (blocks of kLanes slots, started from the block that last
+// found a closer slot) and the scalar ring scan against a brute-force answer from
+// Chain::difference, on the Kinova (continuous joints wrapped), over a window with dead slots,
+// a ring that wraps, and candidates drawn around the best target as VOO draws them. Whether x is
+// in the cell must not depend on where the lane scan starts.
+void test_voronoi_cells(void** state) {
+  (void)state;
+  constexpr int kSlots = 64;
+  constexpr int W = lanes::kLanes;
+  Chain<N> chain;
+  assert_true(chain.init(&robots::kinova_gen3::kModel));
+  std::unique_ptr<VoronoiCells<N, kSlots, true>> cells(new VoronoiCells<N, kSlots, true>());
+  cells->init(chain);
+  std::mt19937_64 gen(91);
+  std::uniform_real_distribution<double> uni(-4.0, 4.0);
+  std::normal_distribution<double> n01;
+  Vec target[kSlots];
+  bool live[kSlots];
+  long inside = 0, outside = 0, outside_not_block0 = 0;
+  for (int round = 0; round < 200; ++round) {
+    for (int s = 0; s < kSlots; ++s) {  // a new window
+      for (int j = 0; j < N; ++j) target[s](j) = uni(gen);
+      live[s] = gen() % 5 != 0;
+      cells->set_target(s, target[s]);
+      cells->set_alive(s, live[s]);
+    }
+    const int first = static_cast<int>(gen() % kSlots), count = 1 + static_cast<int>(gen() % kSlots);
+    const int best = (first + static_cast<int>(gen() % static_cast<unsigned>(count))) % kSlots;
+    auto in_ring = [&](int s) { return (s - first + kSlots) % kSlots < count; };
+    for (int s = 0; s < kSlots; ++s) {  // the lane scan reads every slot: dead outside the ring
+      if (!in_ring(s)) {
+        live[s] = false;
+        cells->set_alive(s, false);
+      }
+    }
+    for (int it = 0; it < 200; ++it) {
+      Vec x;
+      const double sigma = it % 3 == 0 ? 2.0 : 0.3;
+      for (int j = 0; j < N; ++j) x(j) = target[best](j) + sigma * n01(gen);
+      const double db = chain.difference(x, target[best]).squaredNorm();
+      bool ref = true, closer_in_block0 = false;
+      for (int s = 0; s < kSlots; ++s) {
+        if (s == best || !live[s] || !(chain.difference(x, target[s]).squaredNorm() < db)) continue;
+        ref = false;
+        if (s / W == 0) closer_in_block0 = true;
+      }
+      const bool lane = cells->in_cell(x, target[best], best, first, count, true);
+      const bool scalar = cells->in_cell(x, target[best], best, first, count, false);
+      if (lane != ref || scalar != ref) {
+        std::printf("voronoi: round %d query %d: reference %d, lane scan %d, scalar scan %d\n",
+                    round, it, ref, lane, scalar);
+        fail();
+      }
+      if (ref) {
+        ++inside;
+      } else {
+        ++outside;
+        if (!closer_in_block0) ++outside_not_block0;
+      }
+    }
+  }
+  std::printf("voronoi: %ld candidates inside the cell, %ld outside (%ld with no closer slot in "
+              "the first block)\n", inside, outside, outside_not_block0);
+  assert_true(inside > 1000 && outside > 1000 && outside_not_block0 > 500);
+}
+
 // The helpers against the scalar functions they stand for.
 void test_lane_helpers(void** state) {
   (void)state;
@@ -366,6 +433,7 @@ void test_halves_is_eigen_order(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lane_helpers),
+      cmocka_unit_test(test_voronoi_cells),
       cmocka_unit_test(test_halves_is_eigen_order),
       cmocka_unit_test(test_lane_normals_and_log),
       cmocka_unit_test(test_rotation_log_lanes),

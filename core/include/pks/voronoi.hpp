@@ -46,8 +46,12 @@ class VoronoiCells {
 
   // Whether x is in the cell of slot `best` (target best_target): no alive slot other than
   // `best` among the `count` slots of the ring from `first` on is closer to x. lane_scan: take
-  // the blocked copy (kLaneScan only; every slot is scanned, the dead ones masked). Cost:
-  // O(count N), exits at the first closer slot.
+  // the blocked copy (kLaneScan only; every slot is scanned, the dead ones masked), from the
+  // block that found the last x outside the cell: VOO draws its candidates around the same best
+  // target, so the same neighbour tends to reject them (the AVX-512 search +4.5%,
+  // docs/benchmarks.md; the scalar ring scan asked its last rejecting slot first measured 3%
+  // slower, so it keeps its order). The answer does not depend on the order: it holds when no
+  // slot is closer. Cost: O(count N), exits at the first closer slot.
   bool in_cell(const VecN<N>& x, const VecN<N>& best_target, int best, int first, int count,
                bool lane_scan) const {
     const double db = dist2(x.data(), best_target.data());
@@ -89,7 +93,8 @@ class VoronoiCells {
   bool any_closer_lanes(const VecN<N>& x, double db, int best) const {
     if constexpr (kLaneScan) {
       constexpr int W = lanes::kLanes;
-      for (int b = 0; b < kBlocks; ++b) {  // bound: kSlots / kLanes
+      int b = hint_block_;  // the block that found a closer slot last time first
+      for (int i = 0; i < kBlocks; ++i, b = b + 1 == kBlocks ? 0 : b + 1) {  // bound: kSlots / kLanes
         const lanes::Mask live =
             lanes::load<lanes::Mask>(reinterpret_cast<const double*>(live_lanes_[b]));
         if (lanes::bits(live) == 0u) continue;
@@ -97,7 +102,10 @@ class VoronoiCells {
         for (int j = 0; j < N; ++j) sq[j] = square(j, x(j) - lanes::load(cell_lanes_[b][j]));  // bound: N
         unsigned closer = lanes::bits(live & (lanes::Halves<0, N>::of(sq) < db));
         if (best >= 0 && best / W == b) closer &= ~(1u << (best % W));
-        if (closer != 0u) return true;
+        if (closer != 0u) {
+          hint_block_ = b;
+          return true;
+        }
       }
       return false;
     } else {
@@ -115,6 +123,9 @@ class VoronoiCells {
   double cell_lanes_[kBlocks][kLaneScan ? N : 1][kLaneScan ? lanes::kLanes : 1] = {};
   std::int64_t live_lanes_[kBlocks][kLaneScan ? lanes::kLanes : 1] = {};
   bool wrapped_[N] = {};  // continuous joints (distances wrapped)
+  // The block where the lane scan last found a closer slot (it starts there): only the order of
+  // its questions depends on it.
+  mutable int hint_block_ = 0;
 };
 
 }  // namespace pks
