@@ -441,7 +441,8 @@ int main(int argc, char** argv) {
     j.add("predikcs_goal_fraction_of_100x", arms / (100.0 * kOriginalArmsPerS));
     j.add("predikcs_steps_per_rollout", c->predikcs().sizes().steps);
     std::printf("PrediKCS search (%s, chosen at run time): %.0f arms/s, %.0f rollout steps/s "
-                "(CPU time, median of 7) = %.1fx the original's %.0f arms/s per core\n",
+                "(CPU time, median of 7) = %.1fx the original's %.0f arms/s per core (measured on "
+                "another machine: docs/benchmarks.md)\n",
                 pks_cpu_variant_name(chosen), arms, steps, arms / kOriginalArmsPerS,
                 kOriginalArmsPerS);
     std::vector<double> unit;
@@ -475,7 +476,7 @@ int main(int argc, char** argv) {
     j.add("predikct_decision_p999_us_core_baseline_lanes", p999);
     j.add("predikct_nodes", nodes);
     j.add("predikct_decision_us_one_at_a_time", med1);
-    std::printf("PrediKCT decision: median %.1f us (%s) = %.0fx the original's 9.7 ms, baseline "
+    std::printf("PrediKCT decision: median %.1f us (%s) = %.0fx the original's 9.7 ms (another machine), baseline "
                 "variant %.1f us; the core's baseline build %.1f us with lanes (p99.9 %.1f us, %d "
                 "nodes), %.1f us without\n", med_auto, pks_cpu_variant_name(pks_cpu_variant_auto()),
                 kOriginalKctDecisionUs / med_auto, med_base, med, p999, nodes, med1);
