@@ -325,11 +325,24 @@ void test_lane_normals_and_log(void** state) {
     if (it % 7 == 0) w[3] = 0;                      // u = 2^-54, the smallest
     if (it % 11 == 0) w[4] = ~0ULL;                 // u just below 1
     if (it % 13 == 0) w[5] = static_cast<std::uint64_t>(0.02425 * 0x1.0p64);  // the tail's edge
+    if (it % 17 == 0) w[1] = 0xffffffffULL << 11;    // a low half of all ones
+    if (it % 19 == 0) w[2] = 1ULL << 43;             // the high half's lowest bit alone
     double n[13];
     LaneOps<N>::normals(w, 13, n, 1);  // one full group and one padded group
     for (int i = 0; i < 13; ++i) {
       bad += !same(n[i], Rng::normal_from_bits(w[i]));
       bad += !std::isfinite(n[i]);  // the top word once gave inf / inf
+    }
+    // The words' top 53 bits as doubles, by both conversions (the AVX2 variant's halves and the
+    // native one), against the scalar cast.
+    lanes::Mask wm, tm;
+    __builtin_memcpy(&wm, w, sizeof wm);
+    for (int l = 0; l < lanes::kLanes; ++l) tm[l] = static_cast<std::int64_t>(w[l] >> 11);
+    const lanes::V t1 = lanes::top53(wm), t2 = lanes::u53_to_double(tm);
+    for (int l = 0; l < lanes::kLanes; ++l) {
+      const double ref = static_cast<double>(w[l] >> 11);
+      bad += !same(t1[l], ref);
+      bad += !same(t2[l], ref);
     }
     double x[lanes::kLanes];
     for (int l = 0; l < lanes::kLanes; ++l) x[l] = Rng::uniform_open(w[l]) * (it % 2 ? 1.0 : 1e-10);

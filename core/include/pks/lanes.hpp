@@ -128,6 +128,28 @@ inline T vsqrt(T x) {  // IEEE sqrt per lane (one vsqrtpd where the target has i
   for (int l = 0; l < kLanes; ++l) r[l] = std::sqrt(x[l]);  // bound: kLanes
   return r;
 }
+// Per lane the double of a 64-bit integer below 2^53 from its two 32-bit halves as the
+// mantissas of 2^84 and 2^52: each exact after the subtraction, and their sum exact (an integer
+// below 2^53), so the value of the conversion. For targets without an int64 -> double
+// conversion (AVX2: g++ converts lane by lane); tests/core/test_lanes.cpp checks it everywhere.
+inline V u53_to_double(Mask t) {
+  typedef unsigned long long U __attribute__((vector_size(sizeof(V))));
+  const Mask hi = reinterpret_cast<Mask>(reinterpret_cast<U>(t) >> 32);
+  const V dhi = reinterpret_cast<V>(hi | (Mask{} + 0x4530000000000000LL)) - 0x1p84;
+  const V dlo = reinterpret_cast<V>((t & (Mask{} + 0xffffffffLL)) | (Mask{} + 0x4330000000000000LL)) - 0x1p52;
+  return dhi + dlo;
+}
+// Per lane double(x >> 11) for 64 random bits (the top 53, exact): Rng::uniform_open's
+// static_cast<double>(bits >> 11).
+inline V top53(Mask x) {
+  typedef unsigned long long U __attribute__((vector_size(sizeof(V))));
+  const Mask t = reinterpret_cast<Mask>(reinterpret_cast<U>(x) >> 11);  // a logical shift
+#if defined(__AVX2__) && !defined(__AVX512DQ__)
+  return u53_to_double(t);
+#else
+  return __builtin_convertvector(t, V);
+#endif
+}
 template <class T>
 inline T vtrunc(T x) {  // static_cast<long>(x) back to double, for |x| < 2^63
 #if defined(__AVX2__) && !defined(__AVX512DQ__)

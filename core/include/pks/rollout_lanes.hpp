@@ -20,9 +20,11 @@
 // of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
 // be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
 //
-// Cost: kLanes rollouts of L steps for about the price of one lane's scalar work where the
-// vector holds all lanes (AVX-512); the atan2 calls (2 per step per lane) stay scalar.
-// Memory: this object, ~(2 L + 14 N + 90) * kLanes doubles; nothing else, nothing allocated.
+// Cost: kLanes rollouts of L steps side by side, every part in lanes (atan2 and log too:
+// lanes::vatan2, lanes::vlog); the search's rate against one rollout at a time is in
+// docs/benchmarks.md (make bench).
+// Memory: this object, ~(7 L + 2 L N + 8 N + 73) * kLanes doubles (L = MaxSteps); nothing
+// else, nothing allocated.
 #pragma once
 
 #include <cmath>
@@ -61,8 +63,10 @@ struct LaneOps {
     *ok_out = ok;
   }
 
-  // plant_step_closed on every lane (the one definition, plant_detail::joint_step_closed).
-  static void plant(const PlantLimits& P, double dt, const V* qdot, double (*q)[W], double (*v)[W]) {
+  // plant_step_closed on every lane (the one definition, plant_detail::joint_step_closed): from
+  // (q, v) into (q_out, v_out), which may be the same arrays.
+  static void plant(const PlantLimits& P, double dt, const V* qdot, const double (*q)[W],
+                    const double (*v)[W], double (*q_out)[W], double (*v_out)[W]) {
     const long n = plant_substeps(dt, P.substep);
     const double d = dt / static_cast<double>(n);
     const double ad = P.accel * d;
@@ -70,15 +74,34 @@ struct LaneOps {
       V qj = lanes::load(q[j]), vj = lanes::load(v[j]);
       plant_detail::joint_step_closed<V>(qdot[j], P.velocity[j], P.lower[j], P.upper[j],
                                          P.types[j] != JointType::kContinuous, n, d, ad, &qj, &vj);
-      lanes::store(q[j], qj);
-      lanes::store(v[j], vj);
+      lanes::store(q_out[j], qj);
+      lanes::store(v_out[j], vj);
     }
   }
 
-  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: kLanes draws at
-  // a time, both branches as selects (the tails, 4.85% of draws, only for groups that have one).
-  static void normals(const std::uint64_t* bits, int count, double* out, int stride) {
+  // Rng::normal_from_bits of kLanes raw rng words side by side, both branches as selects (the
+  // tails, 4.85% of draws, only where a lane has one). The one lane form of the normals, for
+  // normals() and the rollout lanes' words (RolloutLanes::words_to_normals).
+  static V normal_of(Mask b) {
     using C = Rng::NormalCoefficients;
+    // Rng::uniform_open: the top 53 bits, + 0.5, times 2^-53.
+    const V u0 = (lanes::top53(b) + 0.5) * 0x1.0p-53;
+    const V u = lanes::select(u0 < 1.0, u0, lanes::splat(Rng::kBelowOne));
+    V x = C::central(u);
+    const Mask lo = u < C::p_low;
+    const Mask tail = lo | (u > 1.0 - C::p_low);
+    if (lanes::bits(tail) != 0u) {
+      // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
+      const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
+      const V xt = C::tail(t);
+      x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
+    }
+    return x;
+  }
+
+  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: kLanes draws at
+  // a time (normal_of).
+  static void normals(const std::uint64_t* bits, int count, double* out, int stride) {
     for (int f = 0; f < count; f += W) {  // bound: count / kLanes + 1
       // A last partial group is padded with the word of u = 0.5 (central; never stored).
       const int n = count - f < W ? count - f : W;
@@ -90,20 +113,7 @@ struct LaneOps {
         for (int i = 0; i < W; ++i) word[i] = i < n ? bits[f + i] : 0x8000000000000000ULL;  // bound: kLanes
         __builtin_memcpy(&b, word, sizeof b);
       }
-      // Rng::uniform_open: the top 53 bits (exact as a signed integer), + 0.5, times 2^-53.
-      // (a logical shift: the arithmetic one's sign copies are masked off)
-      const Mask top = (b >> 11) & static_cast<std::int64_t>((1ULL << 53) - 1);
-      const V u0 = (__builtin_convertvector(top, V) + 0.5) * 0x1.0p-53;
-      const V u = lanes::select(u0 < 1.0, u0, lanes::splat(Rng::kBelowOne));
-      V x = C::central(u);
-      const Mask lo = u < C::p_low;
-      const Mask tail = lo | (u > 1.0 - C::p_low);
-      if (lanes::bits(tail) != 0u) {
-        // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
-        const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
-        const V xt = C::tail(t);
-        x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
-      }
+      const V x = normal_of(b);
       double xs[W];
       __builtin_memcpy(xs, &x, sizeof xs);
       for (int i = 0; i < n; ++i) out[(f + i) * stride] = xs[i];  // bound: kLanes
@@ -140,7 +150,8 @@ class RolloutLanes {
   using Setup = LaneSetup<N>;
 
   // Inputs: normal[s][i][l] is the i-th normal draw of step s of lane l, in the order
-  // sample_command draws them.
+  // sample_command draws them. It first holds the raw rng words (set_word), which
+  // words_to_normals turns into the normals in place, kLanes lanes' draws side by side.
   alignas(lanes::kAlign) double normal[MaxSteps][6][W];
   // Outputs: the reward of each step, and the state before each step (hist[s]; hist[L] after
   // the last), for storing alignment states and for continuing a lane in scalar code.
@@ -148,9 +159,23 @@ class RolloutLanes {
   alignas(lanes::kAlign) double q_hist[MaxSteps + 1][N][W];
   alignas(lanes::kAlign) double v_hist[MaxSteps + 1][N][W];
 
-  // Lane l's normal draws from raw rng words, in order (normal[s][i][l] from bits[6 s + i]).
-  void set_normals(int l, const std::uint64_t* bits, int count) {
-    Ops::normals(bits, count, &normal[0][0][0] + l, W);
+  // Lane l's k-th rng word (k = 6 s + i: normal[s][i][l]'s draw), its bits kept as they are.
+  void set_word(int k, int l, std::uint64_t w) { __builtin_memcpy(&normal[0][0][0] + k * W + l, &w, sizeof w); }
+  // Lane l's words 0 .. count-1 copied from lane 0's (an idle lane).
+  void copy_words(int l, int count) {
+    double* w = &normal[0][0][0];
+    for (int k = 0; k < count; ++k) __builtin_memcpy(w + k * W + l, w + k * W, sizeof(double));  // bound: 6 MaxSteps
+  }
+  // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
+  // word, the values of the scalar search's draws), one vector of lanes at a time. Cost: count
+  // LaneOps::normal_of.
+  void words_to_normals(int count) {
+    for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
+      double* p = &normal[0][0][0] + k * W;
+      Mask b;
+      __builtin_memcpy(&b, p, sizeof b);
+      lanes::store(p, Ops::normal_of(b));
+    }
   }
 
   // Starts the lanes at S (kept: step() uses it; its pointers must stay valid until the last
@@ -159,8 +184,8 @@ class RolloutLanes {
     S_ = S;
     for (int j = 0; j < N; ++j) {  // bound: N joints
       for (int l = 0; l < W; ++l) {  // bound: kLanes
-        q_[j][l] = S.q0[j];
-        v_[j][l] = S.v0[j];
+        q_hist[0][j][l] = S.q0[j];
+        v_hist[0][j][l] = S.v0[j];
       }
     }
     broadcast(*S.ev0);
@@ -170,37 +195,27 @@ class RolloutLanes {
     for (int i = 0; i < 9; ++i) {  // bound: 9
       for (int l = 0; l < W; ++l) gR_[i][l] = S.goal[l]->R.data()[i];  // bound: kLanes
     }
-    copy_state(0);
   }
 
-  // Step s (0, 1, ... in order) of every lane: reward_out[s] and the state hist[s + 1].
-  // Cost: one lane step.
+  // Step s (0, 1, ... in order) of every lane: from the state hist[s], reward_out[s] and the
+  // state hist[s + 1]. Cost: one lane step.
   void step(int s) {
     const Setup& S = S_;
     V u[6];
     command(S, s, u);
     V qdot[N];
-    joint_command(S, u, qdot);
+    joint_command(S, q_hist[s], u, qdot);
     // The current pose is needed by the reward after the state moves on.
     V cp[3], cR[9];
     for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
     for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
-    Ops::plant(S.plant, S.dt, qdot, q_, v_);
-    evaluate(S);
-    lanes::store(reward_out[s], reward(S, cp, cR, u));
-    copy_state(s + 1);
+    Ops::plant(S.plant, S.dt, qdot, q_hist[s], v_hist[s], q_hist[s + 1], v_hist[s + 1]);
+    evaluate(S, q_hist[s + 1]);
+    lanes::store(reward_out[s], reward(S, cp, cR, u, q_hist[s + 1]));
   }
 
  private:
   static V ld(const double* p) { return lanes::load(p); }
-  void copy_state(int s) {
-    for (int j = 0; j < N; ++j) {  // bound: N joints
-      for (int l = 0; l < W; ++l) {  // bound: kLanes
-        q_hist[s][j][l] = q_[j][l];
-        v_hist[s][j][l] = v_[j][l];
-      }
-    }
-  }
 
   void broadcast(const ChainEval<N>& e) {
     for (int l = 0; l < W; ++l) {  // bound: kLanes
@@ -237,26 +252,24 @@ class RolloutLanes {
 
   // z = alpha * difference(target, q) (eq. 9), then solve_with_nullspace(u, z) (eq. 10: the one
   // definition, ldl6_solve_with_nullspace in pks/kinematics.hpp).
-  void joint_command(const Setup& S, const V* u, V* qdot) const {
+  void joint_command(const Setup& S, const double (*q)[W], const V* u, V* qdot) const {
     const JointType* types = S.chain->types();
     V z[N];
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      V dj = S.target[j] - ld(q_[j]);
+      V dj = S.target[j] - ld(q[j]);
       if (types[j] == JointType::kContinuous) dj = lanes::wrap_angle(dj);
       z[j] = S.alpha * dj;
     }
     ldl6_solve_with_nullspace<N, V>(&J_[0][0], &L_[0][0][0], &inv_d_[0][0], u, z, qdot);
   }
 
-  // Chain::evaluate at the new state.
-  void evaluate(const Setup& S) {
-    S.chain->model()->fk_jacobian_lanes(&q_[0][0], &pos_[0][0], &R_[0][0], &J_[0][0]);
+  // Chain::evaluate at the new state q.
+  void evaluate(const Setup& S, const double (*q)[W]) {
+    S.chain->model()->fk_jacobian_lanes(&q[0][0], &pos_[0][0], &R_[0][0], &J_[0][0]);
     Mask ok;
     V L[6][6], d[6], inv_d[6];
     Ops::factor(&J_[0][0], lanes::splat(0.0), L, d, inv_d, &ok);
-    V prod = lanes::splat(1.0);
-    for (int c = 0; c < 6; ++c) prod *= d[c];  // bound: 6
-    const V m = lanes::select(ok, lanes::vsqrt(prod), lanes::splat(0.0));
+    const V m = lanes::select(ok, ldl6_manipulability<V>(d), lanes::splat(0.0));
     lanes::store(m_, m);
     const Mask need = damping_applies(m, S.damping_max, S.damping_m0);
     if (lanes::bits(need) != 0u) {
@@ -274,20 +287,18 @@ class RolloutLanes {
   }
 
   // transition_reward (the one definition, pks/chain.hpp): from the pose before the step (cp,
-  // cR), the command u, and the new state.
-  V reward(const Setup& S, const V* cp, const V* cR, const V* u) const {
+  // cR), the command u, and the new state (q and the pose in pos_, R_).
+  V reward(const Setup& S, const V* cp, const V* cR, const V* u, const double (*q)[W]) const {
     V pn[3], nR[9];
     for (int i = 0; i < 3; ++i) pn[i] = ld(pos_[i]);  // bound: 3
     for (int i = 0; i < 9; ++i) nR[i] = ld(R_[i]);    // bound: 9
     return transition_reward<V, N>(*S.chain, S.reward, cp, cR, u, S.dt, pn, nR, ld(m_),
-                                   &q_[0][0]);
+                                   &q[0][0]);
   }
 
   // Lane state, [entry][lane]. Public like the outputs above only because the C ABI needs the
   // controller state standard-layout (one access level for all data members).
  public:
-  alignas(lanes::kAlign) double q_[N][W];
-  alignas(lanes::kAlign) double v_[N][W];
   alignas(lanes::kAlign) double pos_[3][W];
   alignas(lanes::kAlign) double R_[9][W];
   alignas(lanes::kAlign) double J_[6 * N][W];
@@ -334,18 +345,15 @@ class RolloutBatch {
   // Starting rollouts [r0, r1): lane l's rng at its rollout's start, then its 6 L normal draws
   // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
   void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
+  // (The words are kept; begin() turns them into normals for all lanes at once.)
   void draw_normals(int l, Rng* rng, int draws) {
-    std::uint64_t bits[6 * MaxSteps];
-    for (int i = 0; i < draws; ++i) bits[i] = rng->next_u64();  // bound: 6 MaxSteps
-    lanes_.set_normals(l, bits, draws);
+    for (int k = 0; k < draws; ++k) lanes_.set_word(k, l, rng->next_u64());  // bound: 6 MaxSteps
   }
-  void idle_lane(int l, int steps) {
-    for (int st = 0; st < steps; ++st)  // bound: MaxSteps
-      for (int i = 0; i < 6; ++i) lanes_.normal[st][i][l] = lanes_.normal[st][i][0];  // bound: 6
-  }
-  // Then the lanes start at S (its pointers valid until the last step). Cost: one
-  // factorization in lanes.
+  void idle_lane(int l, int steps) { lanes_.copy_words(l, 6 * steps); }
+  // Then the lanes start at S (its pointers valid until the last step). Cost: 6 L normals
+  // and one factorization in lanes.
   void begin(const Setup& S, int r0, int r1) {
+    lanes_.words_to_normals(6 * S.steps);
     lanes_.begin(S);
     active_ = true;
     r0_ = r0;
