@@ -168,8 +168,8 @@ class RolloutLanes {
   }
   // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
   // word, the values of the scalar search's draws), one vector of lanes at a time. Cost: count
-  // LaneOps::normal_of.
-  void words_to_normals(int count) {
+  // LaneOps::normal_of. (Not inlined: its time is its own in make profile.)
+  [[gnu::noinline]] void words_to_normals(int count) {
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
       double* p = &normal[0][0][0] + k * W;
       Mask b;
