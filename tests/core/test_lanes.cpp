@@ -328,7 +328,7 @@ void test_lane_normals_and_log(void** state) {
     if (it % 17 == 0) w[1] = 0xffffffffULL << 11;    // a low half of all ones
     if (it % 19 == 0) w[2] = 1ULL << 43;             // the high half's lowest bit alone
     double n[13];
-    LaneOps<N>::normals(w, 13, n, 1);  // one full group and one padded group
+    LaneOps<N>::normals(w, 13, n);  // one full group and one padded group
     for (int i = 0; i < 13; ++i) {
       bad += !same(n[i], Rng::normal_from_bits(w[i]));
       bad += !std::isfinite(n[i]);  // the top word once gave inf / inf

@@ -340,7 +340,7 @@ class PrediKCT {
     if constexpr (Profile::kRolloutLanes) {
       std::uint64_t bits[N];
       for (int j = 0; j < N; ++j) bits[j] = rng->next_u64();  // bound: N joints
-      LaneOps<N>::normals(bits, N, n, 1);
+      LaneOps<N>::normals(bits, N, n);
     } else {
       for (int j = 0; j < N; ++j) n[j] = rng->normal();  // bound: N joints
     }

@@ -99,9 +99,9 @@ struct LaneOps {
     return x;
   }
 
-  // Rng::normal_from_bits of count raw rng words into out[0], out[stride], ...: kLanes draws at
-  // a time (normal_of).
-  static void normals(const std::uint64_t* bits, int count, double* out, int stride) {
+  // Rng::normal_from_bits of count raw rng words into out[0 .. count): kLanes draws at a time
+  // (normal_of; PrediKCT's z draws).
+  static void normals(const std::uint64_t* bits, int count, double* out) {
     for (int f = 0; f < count; f += W) {  // bound: count / kLanes + 1
       // A last partial group is padded with the word of u = 0.5 (central; never stored).
       const int n = count - f < W ? count - f : W;
@@ -116,7 +116,7 @@ struct LaneOps {
       const V x = normal_of(b);
       double xs[W];
       __builtin_memcpy(xs, &x, sizeof xs);
-      for (int i = 0; i < n; ++i) out[(f + i) * stride] = xs[i];  // bound: kLanes
+      for (int i = 0; i < n; ++i) out[f + i] = xs[i];  // bound: kLanes
     }
   }
 };
