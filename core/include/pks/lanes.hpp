@@ -61,6 +61,8 @@ typedef double V __attribute__((vector_size(8 * kLanes)));
 constexpr unsigned kAlign = sizeof(V);
 // A comparison's result: a 64-bit integer per lane, all ones or all zeros.
 typedef decltype(V{} < V{}) Mask;
+// The same lanes unsigned (for logical shifts).
+typedef unsigned long long UMask __attribute__((vector_size(sizeof(V))));
 
 template <class T = V>
 inline T load(const double* p) {
@@ -133,17 +135,16 @@ inline T vsqrt(T x) {  // IEEE sqrt per lane (one vsqrtpd where the target has i
 // below 2^53), so the value of the conversion. For targets without an int64 -> double
 // conversion (AVX2: g++ converts lane by lane); tests/core/test_lanes.cpp checks it everywhere.
 inline V u53_to_double(Mask t) {
-  typedef unsigned long long U __attribute__((vector_size(sizeof(V))));
-  const Mask hi = reinterpret_cast<Mask>(reinterpret_cast<U>(t) >> 32);
+  const Mask hi = reinterpret_cast<Mask>(reinterpret_cast<UMask>(t) >> 32);
+  const Mask lo = t & (Mask{} + 0xffffffffLL);
   const V dhi = reinterpret_cast<V>(hi | (Mask{} + 0x4530000000000000LL)) - 0x1p84;
-  const V dlo = reinterpret_cast<V>((t & (Mask{} + 0xffffffffLL)) | (Mask{} + 0x4330000000000000LL)) - 0x1p52;
+  const V dlo = reinterpret_cast<V>(lo | (Mask{} + 0x4330000000000000LL)) - 0x1p52;
   return dhi + dlo;
 }
 // Per lane double(x >> 11) for 64 random bits (the top 53, exact): Rng::uniform_open's
 // static_cast<double>(bits >> 11).
 inline V top53(Mask x) {
-  typedef unsigned long long U __attribute__((vector_size(sizeof(V))));
-  const Mask t = reinterpret_cast<Mask>(reinterpret_cast<U>(x) >> 11);  // a logical shift
+  const Mask t = reinterpret_cast<Mask>(reinterpret_cast<UMask>(x) >> 11);  // a logical shift
 #if defined(__AVX2__) && !defined(__AVX512DQ__)
   return u53_to_double(t);
 #else

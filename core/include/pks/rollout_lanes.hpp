@@ -160,11 +160,15 @@ class RolloutLanes {
   alignas(lanes::kAlign) double v_hist[MaxSteps + 1][N][W];
 
   // Lane l's k-th rng word (k = 6 s + i: normal[s][i][l]'s draw), its bits kept as they are.
-  void set_word(int k, int l, std::uint64_t w) { __builtin_memcpy(&normal[0][0][0] + k * W + l, &w, sizeof w); }
+  void set_word(int k, int l, std::uint64_t w) {
+    __builtin_memcpy(&normal[0][0][0] + k * W + l, &w, sizeof w);
+  }
   // Lane l's words 0 .. count-1 copied from lane 0's (an idle lane).
   void copy_words(int l, int count) {
     double* w = &normal[0][0][0];
-    for (int k = 0; k < count; ++k) __builtin_memcpy(w + k * W + l, w + k * W, sizeof(double));  // bound: 6 MaxSteps
+    for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
+      __builtin_memcpy(w + k * W + l, w + k * W, sizeof(double));
+    }
   }
   // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
   // word, the values of the scalar search's draws), one vector of lanes at a time. Cost: count
