@@ -350,8 +350,12 @@ class RolloutBatch {
   // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
   void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
   // (The words are kept; begin() turns them into normals for all lanes at once.)
+  // The generator is copied in and out: a store into the lanes' words could alias *rng, and
+  // g++ would keep its state in memory through the loop (6% of the AVX-512 search, make profile).
   void draw_normals(int l, Rng* rng, int draws) {
-    for (int k = 0; k < draws; ++k) lanes_.set_word(k, l, rng->next_u64());  // bound: 6 MaxSteps
+    Rng r = *rng;
+    for (int k = 0; k < draws; ++k) lanes_.set_word(k, l, r.next_u64());  // bound: 6 MaxSteps
+    *rng = r;
   }
   void idle_lane(int l, int steps) { lanes_.copy_words(l, 6 * steps); }
   // Then the lanes start at S (its pointers valid until the last step). Cost: 6 L normals
