@@ -378,8 +378,11 @@ int main(int argc, char** argv) {
     capi_throughput(PKS_CPU_BASELINE, &arms1, &steps1);
     j.add("predikcs_arms_per_s_one_at_a_time", arms1);
     j.add("predikcs_steps_per_s_one_at_a_time", steps1);
-    std::printf("PrediKCS search, baseline variant (one rollout at a time): %.0f arms/s, %.0f "
-                "rollout steps/s\n", arms1, steps1);
+    // The baseline is one rollout at a time unless the whole build targets a CPU where the
+    // lanes pay (PKS_NATIVE on AVX2 or AVX-512: this file is compiled the same way).
+    std::printf("PrediKCS search, baseline variant (%s): %.0f arms/s, %.0f rollout steps/s\n",
+                pks::lanes::kPays ? "this build's -march, rollouts in lanes" : "one rollout at a time",
+                arms1, steps1);
     double arms = arms1, steps = steps1;
     const struct {
       pks_cpu_variant_t v;
