@@ -7,6 +7,8 @@
 #                make study-golden rewrites the golden test's checksums (tests/study/golden/)
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
+#   make bench-original ORIGINAL=DIR  the authors' PrediKCS search (DIR: a checkout of
+#                hri-ironlab/ros-predikcs) built alone and measured beside ours on this machine
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
 #                or until FUZZ_RUNS executions each if that comes first, FUZZ_JOBS of them at
 #                once (default 1), only those matching FUZZ_ONLY (a regex; docs/testing.md);
@@ -36,7 +38,7 @@ FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile bench-original \
 	study-sensitivity \
 	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
@@ -196,6 +198,12 @@ bench: build
 	$(BUILD)/bin/pks-bench-run $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-deadline $(BUILD)/bench
 	$(BUILD)/bin/pks-bench-core-run $(BUILD)/bench
+
+# The authors' PrediKCS search measured beside ours on this machine (docs/benchmarks.md, "The
+# original measured on this machine"): ORIGINAL is a checkout of hri-ironlab/ros-predikcs.
+bench-original: build
+	@[ -n "$(ORIGINAL)" ] || { echo "make bench-original ORIGINAL=DIR: DIR a checkout of https://github.com/hri-ironlab/ros-predikcs"; exit 2; }
+	PKS_BUILD=$(BUILD) tools/bench-original/run.sh $(ORIGINAL)
 
 # Where the search's time goes, per part of a rollout step (docs/benchmarks.md): the bench built
 # with debug information and without PIE into $(PROFILE_BUILD), sampled with perf's cpu-clock.

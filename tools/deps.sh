@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Installs the Debian packages a make target needs, only those that are missing.
-# Usage: tools/deps.sh GROUP...   (groups: build test bench profile demo study embedded can ros)
+# Usage: tools/deps.sh GROUP...   (groups: build test bench profile demo study embedded can ros
+#        bench-original)
 # Checks each with `dpkg -s`; runs one `apt-get update` before the first install; uses sudo only
 # when not root. Never touches a package that is already installed.
 set -euo pipefail
@@ -14,6 +15,9 @@ liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libtinyxml2-dev"
 PKGS[test]="clang libclang-rt-dev pkg-config g++-aarch64-linux-gnu qemu-user"
 PKGS[bench]="python3-numpy python3-matplotlib"
 PKGS[profile]="linux-perf binutils"
+# tools/bench-original (the authors' PrediKCS search built alone, measured beside ours): what
+# their sources include and link beyond the build group's KDL and urdfdom.
+PKGS[bench-original]="libboost-dev liburdf-dev libtinyxml-dev"
 # make can-test / can-demo: qemu boots a Debian kernel with vcan where this kernel has none
 # (tests/can/run-can-kernel-tests.sh fetches that kernel, busybox-static and can-utils with
 # apt-get download for the guest), can-utils on this host, python-can to decode the captures.
