@@ -25,6 +25,8 @@ for f in src/search/voo_bandit.cpp src/states/config_sample.cpp include/predikcs
   [ -f "$src/$f" ] || { echo "run.sh: $src/$f not found: not a checkout of hri-ironlab/ros-predikcs" >&2; exit 2; }
 done
 [ -f "$urdf" ] || { echo "run.sh: no Fetch URDF at $urdf (set PKS_FETCH_URDF)" >&2; exit 2; }
+ours=${PKS_BUILD:-$here/../../build}/bin/pks-bench-core
+[ -x "$ours" ] || { echo "run.sh: $ours not built (make bench, or set PKS_BUILD)" >&2; exit 2; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 flags="-std=c++17 -O2 -DNDEBUG -w -include cmath -I$here -I$src/include -I/usr/include/eigen3"
@@ -37,8 +39,6 @@ g++ $flags -include "$here/sync_thread.hpp" -c "$src/src/states/config_sample.cp
 g++ $flags -c "$here/bench_original.cpp" -o "$out/bench_original.o"
 g++ "$out"/*.o -o "$out/pks-bench-original" -lkdl_parser -lurdf -lurdfdom_model -lorocos-kdl \
   -ltinyxml2 -ltinyxml -lpthread
-ours=${PKS_BUILD:-$here/../../build}/bin/pks-bench-core
-[ -x "$ours" ] || { echo "run.sh: $ours not built (make bench, or set PKS_BUILD)" >&2; exit 2; }
 log="$out/rates"
 i=0
 while [ $i -lt "$runs" ]; do
