@@ -18,7 +18,8 @@
 // would; nothing else of theirs is changed.
 //
 // Usage: pks-bench-original URDF SECONDS   (pin it: taskset -c 1 ...)
-// Prints: arms_per_s=<x> steps_per_s=<y> arms_per_cycle=<z> window=<n>
+// Prints: arms_per_s=<x> steps_per_s=<y> arms_per_cycle=<z> window=<n> rescoring_ms=<t>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -149,11 +150,21 @@ int main(int argc, char** argv) {
   }
   long long window = 0;
   for (const auto& s : bandit->samples) window += static_cast<long long>(s.size());
+  // What a cycle's re-scoring of that window costs (their UpdateBestConfig, the first part of
+  // each GenerateSamples), against the cycle's 0.09 s: the median of five.
+  std::vector<double> rescoring;
+  for (int i = 0; i < 5; ++i) {
+    boost::shared_ptr<predikcs::MotionState> now(new predikcs::MotionState(q, zero, zero));
+    const auto a = std::chrono::steady_clock::now();
+    bandit->UpdateBestConfig(now, user);
+    rescoring.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(rescoring.begin(), rescoring.end());
   const double steps_per_arm = spec->sample_rollouts * bandit->total_rollout_steps;
   std::printf("arms_per_s=%.1f steps_per_s=%.0f arms_per_cycle=%.1f window=%lld "
-              "(k=%d rollouts of %d steps, %lld cycles in %.2f s)\n",
+              "rescoring_ms=%.2f (k=%d rollouts of %d steps, %lld cycles in %.2f s)\n",
               arms / elapsed, arms * steps_per_arm / elapsed,
-              static_cast<double>(arms) / cycles, window, spec->sample_rollouts,
-              bandit->total_rollout_steps, cycles, elapsed);
+              static_cast<double>(arms) / cycles, window, rescoring[2] * 1e3,
+              spec->sample_rollouts, bandit->total_rollout_steps, cycles, elapsed);
   return 0;
 }
