@@ -7,8 +7,9 @@
 #                make study-golden rewrites the golden test's checksums (tests/study/golden/)
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
 #   make bench   the benchmarks; figures into build/bench/summary.json
-#   make bench-original ORIGINAL=DIR  the authors' PrediKCS search (DIR: a checkout of
-#                hri-ironlab/ros-predikcs) built alone and measured beside ours on this machine
+#   make bench-original ORIGINAL=DIR [ORIGINAL_KCT=DIR2]  the authors' PrediKCS search (DIR: a
+#                checkout of hri-ironlab/ros-predikcs) and PrediKCT (DIR2: of hri-ironlab/predikct)
+#                built alone and measured beside ours on this machine
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
 #                or until FUZZ_RUNS executions each if that comes first, FUZZ_JOBS of them at
 #                once (default 1), only those matching FUZZ_ONLY (a regex; docs/testing.md);
@@ -200,10 +201,12 @@ bench: build
 	$(BUILD)/bin/pks-bench-core-run $(BUILD)/bench
 
 # The authors' PrediKCS search measured beside ours on this machine (docs/benchmarks.md, "The
-# original measured on this machine"): ORIGINAL is a checkout of hri-ironlab/ros-predikcs.
+# original measured on this machine"): ORIGINAL is a checkout of hri-ironlab/ros-predikcs,
+# ORIGINAL_KCT of hri-ironlab/predikct (PrediKCT's decision); either or both.
 bench-original: build
-	@[ -n "$(ORIGINAL)" ] || { echo "make bench-original ORIGINAL=DIR: DIR a checkout of https://github.com/hri-ironlab/ros-predikcs"; exit 2; }
-	PKS_BUILD=$(BUILD) tools/bench-original/run.sh $(ORIGINAL)
+	@[ -n "$(ORIGINAL)$(ORIGINAL_KCT)" ] || { echo "make bench-original ORIGINAL=DIR [ORIGINAL_KCT=DIR2]: DIR a checkout of https://github.com/hri-ironlab/ros-predikcs, DIR2 of https://github.com/hri-ironlab/predikct"; exit 2; }
+	if [ -n "$(ORIGINAL)" ]; then PKS_BUILD=$(BUILD) tools/bench-original/run.sh $(ORIGINAL); fi
+	if [ -n "$(ORIGINAL_KCT)" ]; then PKS_BUILD=$(BUILD) tools/bench-original/run-kct.sh $(ORIGINAL_KCT); fi
 
 # Where the search's time goes, per part of a rollout step (docs/benchmarks.md): the bench built
 # with debug information and without PIE into $(PROFILE_BUILD), sampled with perf's cpu-clock.

@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: MIT
-// Stands in for ROS 1's ros/ros.h when the authors' PrediKCS search is built alone
-// (tools/bench-original): log macros that print nothing, the empty ros::NodeHandle that
-// Debian's urdf/model.h names, and ros::param over a map in this process.
+// Stands in for ROS 1's ros/ros.h when the authors' PrediKCS search or PrediKCT tree is built
+// alone (tools/bench-original): log macros that print nothing (and a logger level nobody
+// reads), the empty ros::NodeHandle that Debian's urdf/model.h names, and ros::param over a
+// map in this process.
 #ifndef PKS_BENCH_ORIGINAL_ROS_H
 #define PKS_BENCH_ORIGINAL_ROS_H
 
 #include <stdlib.h>  // as ros/platform.h: their abs(double) calls take the double overload
+
+#include <boost/shared_ptr.hpp>  // roscpp's headers bring these; PrediKCT's rely on it
+#include <boost/weak_ptr.hpp>
 
 #include <map>
 #include <string>
@@ -17,8 +21,17 @@
 #define ROS_ERROR(...) do {} while (0)
 #define ROS_FATAL(...) do {} while (0)
 
+#define ROSCONSOLE_DEFAULT_NAME "ros"
+
 namespace ros {
 class NodeHandle {};
+
+namespace console {
+namespace levels {
+enum Level { Debug, Info, Warn, Error, Fatal };
+}
+inline void set_logger_level(const char*, levels::Level) {}
+}  // namespace console
 
 namespace param {
 namespace store {
