@@ -24,11 +24,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +38,8 @@
 #include <boost/shared_ptr.hpp>
 #include <kdl/frames.hpp>
 #include <ros/ros.h>
+
+#include "harness.hpp"
 
 // Their classes' state, read and (for the two defects) set from here.
 #define private public
@@ -54,47 +54,18 @@
 #undef protected
 #undef private
 
-namespace {
-
-// Their launch file's parameters (launch/fetch_controller_goal.launch, config/goals.yaml) and
-// the joint limits of the notes, under the names their RobotModel reads.
-void set_parameters(const std::string& urdf_text) {
-  const std::string ns = "/KCS_Controller/";
-  ros::param::set(ns + "planning_root_link", std::string("torso_lift_link"));
-  ros::param::set(ns + "planning_tip_link", std::string("gripper_link"));
-  ros::param::set(ns + "number_of_joints", 7);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double up[7] = {1.6057, 1.51844, inf, 2.25147, inf, 2.18166, inf};
-  const double vel[7] = {0.7, 0.7, 0.8, 0.8, 0.8, 1.3, 1.3};
-  for (int i = 0; i < 7; ++i) {
-    const std::string j = ns + "joint" + std::to_string(i);
-    ros::param::set(j + "_pos_up_limit", up[i]);
-    ros::param::set(j + "_pos_down_limit", i == 1 ? -1.22173 : -up[i]);
-    ros::param::set(j + "_vel_limit", vel[i]);
-  }
-  ros::param::set("/planning_robot_urdf", urdf_text);
-}
-
-std::string read_file(const char* path) {
-  std::ifstream f(path);
-  if (!f) {
-    std::fprintf(stderr, "pks-bench-original: cannot read %s\n", path);
-    std::exit(2);
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   if (argc != 3) {
     std::fprintf(stderr, "usage: pks-bench-original URDF SECONDS\n");
     return 2;
   }
   const double seconds = std::atof(argv[2]);
-  set_parameters(read_file(argv[1]));
+  // The notes' limits as the launch file gives them (-inf: a continuous joint).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double lower[7] = {-1.6057, -1.22173, -inf, -2.25147, -inf, -2.18166, -inf};
+  const double velocity[7] = {0.7, 0.7, 0.8, 0.8, 0.8, 1.3, 1.3};
+  bench_original::set_fetch_parameters("/KCS_Controller/", "gripper_link", lower, velocity,
+                                       bench_original::read_text("pks-bench-original", argv[1]));
 
   const double period = 0.1;  // their 10 Hz loop
   boost::shared_ptr<predikcs::VooSpec> spec(new predikcs::VooSpec);

@@ -20,9 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +30,8 @@
 #include <boost/weak_ptr.hpp>
 #include <ros/ros.h>
 
+#include "harness.hpp"
+
 #include "predikct/motion_candidate_node.h"
 #include "predikct/motion_state.h"
 #include "predikct/reward_calculator.h"
@@ -39,48 +39,18 @@
 #include "predikct/tree_node.h"
 #include "predikct/user_model.h"
 
-namespace {
-
-// Their launch file's joint limits (lower limits given as magnitudes, as it gives them) under
-// the names their RobotModel reads; PrediKCT's tip.
-void set_parameters(const std::string& urdf_text) {
-  const std::string ns = "/KCT_Controller/";
-  ros::param::set(ns + "planning_root_link", std::string("torso_lift_link"));
-  ros::param::set(ns + "planning_tip_link", std::string("wrist_roll_link"));
-  ros::param::set(ns + "number_of_joints", 7);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double up[7] = {1.6057, 1.51844, inf, 2.25147, inf, 2.18166, inf};
-  const double down[7] = {1.6057, 1.22173, inf, 2.25147, inf, 2.18166, inf};
-  const double vel[7] = {1.25, 1.45, 1.57, 1.52, 1.57, 2.26, 2.26};
-  for (int i = 0; i < 7; ++i) {
-    const std::string j = ns + "joint" + std::to_string(i);
-    ros::param::set(j + "_pos_up_limit", up[i]);
-    ros::param::set(j + "_pos_down_limit", down[i]);
-    ros::param::set(j + "_vel_limit", vel[i]);
-  }
-  ros::param::set("/planning_robot_urdf", urdf_text);
-}
-
-std::string read_file(const char* path) {
-  std::ifstream f(path);
-  if (!f) {
-    std::fprintf(stderr, "pks-bench-original-kct: cannot read %s\n", path);
-    std::exit(2);
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   if (argc != 3) {
     std::fprintf(stderr, "usage: pks-bench-original-kct URDF DECISIONS\n");
     return 2;
   }
   const int decisions = std::atoi(argv[2]);
-  set_parameters(read_file(argv[1]));
+  // The launch file's limits (lower ones as magnitudes, inf: a continuous joint).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double lower[7] = {1.6057, 1.22173, inf, 2.25147, inf, 2.18166, inf};
+  const double velocity[7] = {1.25, 1.45, 1.57, 1.52, 1.57, 2.26, 2.26};
+  bench_original::set_fetch_parameters("/KCT_Controller/", "wrist_roll_link", lower, velocity,
+                                       bench_original::read_text("pks-bench-original-kct", argv[1]));
 
   boost::shared_ptr<predikct::TreeSpec> spec(new predikct::TreeSpec);
   spec->tree_depth = 4;
