@@ -80,11 +80,7 @@ int main(int argc, char** argv) {
   spec->max_voronoi_samples = 10;
 
   boost::shared_ptr<predikcs::RobotModel> robot(new predikcs::RobotModel);
-  if (robot->GetNumberOfJoints() != 7) {
-    std::fprintf(stderr, "pks-bench-original: the chain has %d joints, not 7\n",
-                 robot->GetNumberOfJoints());
-    return 1;
-  }
+  bench_original::require_arm("pks-bench-original", *robot);
   boost::shared_ptr<predikcs::RewardCalculator> reward(new predikcs::RewardCalculator);
   reward->SetParameters(-50.0, 0.0, 5.0, -0.5);
   boost::shared_ptr<predikcs::GoalClassifierUserModel> user(

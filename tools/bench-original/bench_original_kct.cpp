@@ -61,11 +61,7 @@ int main(int argc, char** argv) {
   spec->time_window = 0.7;
   spec->temporal_discount = 0.9;
   boost::shared_ptr<predikct::RobotModel> robot(new predikct::RobotModel);
-  if (robot->GetNumberOfJoints() != 7) {
-    std::fprintf(stderr, "pks-bench-original-kct: the chain has %d joints, not 7\n",
-                 robot->GetNumberOfJoints());
-    return 1;
-  }
+  bench_original::require_arm("pks-bench-original-kct", *robot);
   boost::shared_ptr<predikct::UserModel> user(new predikct::UserModel);
   boost::shared_ptr<predikct::RewardCalculator> reward(new predikct::RewardCalculator);
   reward->SetParameters(-50.0, -1.0, 500.0, -2.0);

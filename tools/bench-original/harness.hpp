@@ -44,4 +44,13 @@ inline void set_fetch_parameters(const std::string& ns, const char* tip, const d
   ros::param::set("/planning_robot_urdf", urdf_text);
 }
 
+// Stops the tool unless the authors' RobotModel (PrediKCS's or PrediKCT's class) found the
+// Fetch arm's 7 joints in the chain set_fetch_parameters named.
+template <class RobotModel>
+void require_arm(const char* tool, RobotModel& robot) {  // PrediKCT's getter is not const
+  if (robot.GetNumberOfJoints() == 7) return;
+  std::fprintf(stderr, "%s: the chain has %d joints, not 7\n", tool, robot.GetNumberOfJoints());
+  std::exit(1);
+}
+
 }  // namespace bench_original
