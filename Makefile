@@ -39,7 +39,7 @@ FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile bench-original \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile profile-build profile-count bench-original \
 	study-sensitivity \
 	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
@@ -211,13 +211,21 @@ bench-original: build
 # Where the search's time goes, per part of a rollout step (docs/benchmarks.md): the bench built
 # with debug information and without PIE into $(PROFILE_BUILD), sampled with perf's cpu-clock.
 PROFILE_BUILD ?= build/profile
-profile:
+# The profile build: debug information, no PIE (sample addresses are the file's); an existing
+# one is re-configured (a target added since is then known).
+profile-build:
 	@tools/deps.sh build profile
-	[ -f $(PROFILE_BUILD)/CMakeCache.txt ] || cmake -S . -B $(PROFILE_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	[ -f $(PROFILE_BUILD)/CMakeCache.txt ] && cmake $(PROFILE_BUILD) >/dev/null || cmake -S . -B $(PROFILE_BUILD) -DCMAKE_BUILD_TYPE=Release \
 		-DCMAKE_C_FLAGS="-g -fno-omit-frame-pointer -fno-pie" -DCMAKE_CXX_FLAGS="-g -fno-omit-frame-pointer -fno-pie" \
 		-DCMAKE_EXE_LINKER_FLAGS=-no-pie -DCMAKE_POSITION_INDEPENDENT_CODE=OFF $(CMAKE_FLAGS)
-	cmake --build $(PROFILE_BUILD) -j $(JOBS) --target pks-bench-core
+	cmake --build $(PROFILE_BUILD) -j $(JOBS) --target pks-bench-core pks-count-insns
+profile: profile-build
 	/usr/bin/python3 tools/bench-core/profile_lanes.py $(PROFILE_BUILD)/bin/pks-bench-core $(PROFILE_BUILD)/profile
+# The same, plus the widest variant's instructions per arm and per cycle (single-stepped by
+# pks-count-insns: ~5 more minutes; docs/benchmarks.md, "Instructions per arm").
+profile-count: profile-build
+	/usr/bin/python3 tools/bench-core/profile_lanes.py $(PROFILE_BUILD)/bin/pks-bench-core $(PROFILE_BUILD)/profile \
+		--count $(PROFILE_BUILD)/bin/pks-count-insns
 
 regen:
 	/usr/bin/python3 robots/regen.py

@@ -13,3 +13,10 @@ add_executable(pks-bench-deadline bench_deadline.c)
 set_target_properties(pks-bench-deadline PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(pks-bench-deadline PRIVATE ${PKS_WARNINGS})
 target_link_libraries(pks-bench-deadline PRIVATE predikcs m)
+# pks-count-insns: instructions per address between two SIGUSR1 of a program, by single-stepping
+# it (pks-bench-core --count; tools/bench-core/profile_lanes.py --count). Linux on x86-64/AArch64.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|aarch64|arm64)$")
+  add_executable(pks-count-insns count_insns.c)
+  set_target_properties(pks-count-insns PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+  target_compile_options(pks-count-insns PRIVATE ${PKS_WARNINGS})
+endif()

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -178,31 +179,14 @@ pks_controller_t* capi_make(pks_preset_t preset, std::uint64_t seed, pks_cpu_var
   return c;
 }
 
-// The same measurement as throughput(), through the C ABI with a forced CPU variant: search
-// throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
-// or library lacks the variant.
-bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
-                     pks_preset_t preset = PKS_PRESET_PREDIKCS_LONG) {
-  if (!pks_cpu_variant_supported(v)) return false;
+// A controller for the search measurements through the C ABI with a forced variant: the
+// long-horizon preset (or `preset`), the four goals of set_goals(), one cycle at the start pose
+// (t = 0.1 s, the operator commanding 0.075 m/s down). *cycle then starts the next cycle at t.
+struct CapiSearch {
   std::unique_ptr<unsigned char[]> mem;
-  pks_controller_t* c = capi_make(preset, 2, v, &mem);
-  {  // the goals of set_goals(), through the C ABI
-    const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
-    Mat3 down;
-    down << 0, 0, 1, 0, 1, 0, -1, 0, 0;
-    pks_pose_t pg[4];
-    for (int i = 0; i < 4; ++i) {
-      const Quat qu = quaternion_from_rotation(i < 2 ? down : Mat3::Identity());
-      for (int k = 0; k < 3; ++k) pg[i].pos_m[k] = pts[i][k];
-      pg[i].quat_wxyz[0] = qu.w();
-      pg[i].quat_wxyz[1] = qu.x();
-      pg[i].quat_wxyz[2] = qu.y();
-      pg[i].quat_wxyz[3] = qu.z();
-    }
-    if (pks_set_goals(c, pg, 4) != PKS_OK) std::exit(1);
-  }
-  const Vec q = start_pose();
-  auto cycle = [&](double t) {
+  pks_controller_t* c = nullptr;
+  void cycle(double t) const {
+    const Vec q = start_pose();
     pks_input_t in{};
     in.dof = N;
     for (int j = 0; j < N; ++j) in.q_rad[j] = q(j);
@@ -211,26 +195,121 @@ bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
     in.now_s = t;
     pks_output_t o;
     if (pks_step(c, &in, nullptr, &o) != PKS_OK) std::exit(1);
-  };
-  cycle(0.1);
-  std::vector<double> rates_arms, rates_steps;
-  for (int rep = 0; rep < 7; ++rep) {
+  }
+  // pks_search of `units` units: the arms and rollout steps it completed; returns its thread
+  // CPU time (ns). `mark` raises SIGUSR1 just before and after it (count_mode).
+  std::int64_t search(std::int64_t units, std::uint64_t* arms, std::uint64_t* steps,
+                      bool mark = false) const {
     pks_diagnostics_t d0, d1;
     pks_get_diagnostics(c, &d0);
-    const pks_budget_t b = {400000, 0};
+    const pks_budget_t b = {units, 0};
     std::int64_t spent = 0;
-    const std::int64_t a = cpu_ns();
-    if (pks_search(c, &b, &spent) != PKS_OK) std::exit(1);
-    const std::int64_t e = cpu_ns();
+    if (mark) std::raise(SIGUSR1);
+    const std::int64_t t0 = cpu_ns();
+    const pks_status_t st = pks_search(c, &b, &spent);
+    const std::int64_t t1 = cpu_ns();
+    if (mark) std::raise(SIGUSR1);
+    if (st != PKS_OK) std::exit(1);
     pks_get_diagnostics(c, &d1);
-    const double sec = static_cast<double>(e - a) * 1e-9;
-    rates_arms.push_back(static_cast<double>(d1.arms_completed - d0.arms_completed) / sec);
-    rates_steps.push_back(static_cast<double>(d1.rollout_steps - d0.rollout_steps) / sec);
-    cycle(0.1 + 0.1 * (rep + 1));
+    *arms = d1.arms_completed - d0.arms_completed;
+    *steps = d1.rollout_steps - d0.rollout_steps;
+    return t1 - t0;
+  }
+};
+
+void capi_search_start(pks_cpu_variant_t v, pks_preset_t preset, CapiSearch* s) {
+  s->c = capi_make(preset, 2, v, &s->mem);
+  const double pts[4][3] = {{0.537, 0.0, -0.18}, {0.3, 0.6, -0.2}, {0.8, -0.4, 0.1}, {0.2, 0.7, 0.1}};
+  Mat3 down;
+  down << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  pks_pose_t pg[4];
+  for (int i = 0; i < 4; ++i) {
+    const Quat qu = quaternion_from_rotation(i < 2 ? down : Mat3::Identity());
+    for (int k = 0; k < 3; ++k) pg[i].pos_m[k] = pts[i][k];
+    pg[i].quat_wxyz[0] = qu.w();
+    pg[i].quat_wxyz[1] = qu.x();
+    pg[i].quat_wxyz[2] = qu.y();
+    pg[i].quat_wxyz[3] = qu.z();
+  }
+  if (pks_set_goals(s->c, pg, 4) != PKS_OK) std::exit(1);
+  s->cycle(0.1);
+}
+
+// The same measurement as throughput(), through the C ABI with a forced CPU variant: search
+// throughput of pks_search over 400,000 units, 7 times; medians (CPU time). False when this CPU
+// or library lacks the variant.
+bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
+                     pks_preset_t preset = PKS_PRESET_PREDIKCS_LONG) {
+  if (!pks_cpu_variant_supported(v)) return false;
+  CapiSearch s;
+  capi_search_start(v, preset, &s);
+  std::vector<double> rates_arms, rates_steps;
+  for (int rep = 0; rep < 7; ++rep) {
+    std::uint64_t a = 0, st = 0;
+    const double sec = static_cast<double>(s.search(400000, &a, &st)) * 1e-9;
+    rates_arms.push_back(static_cast<double>(a) / sec);
+    rates_steps.push_back(static_cast<double>(st) / sec);
+    s.cycle(0.1 + 0.1 * (rep + 1));
   }
   *arms = percentile(rates_arms, 0.5);
   *steps = percentile(rates_steps, 0.5);
   return true;
+}
+
+// Cycles of this core per ns: a chain of dependent integer additions (one cycle each on every
+// x86-64 and AArch64 core we know of), timed in thread CPU time; 0 where not written for the
+// architecture.
+double core_ghz() {
+#if defined(__x86_64__) || defined(__aarch64__)
+  std::vector<double> g;
+  for (int rep = 0; rep < 5; ++rep) {
+    std::uint64_t x = 0;
+    const long iters = 20000000;  // x 50 additions
+    const std::int64_t t0 = cpu_ns();
+    for (long i = 0; i < iters; ++i) {
+#if defined(__x86_64__)
+#define PKS_ADD5 "add %0, %0\n\tadd %0, %0\n\tadd %0, %0\n\tadd %0, %0\n\tadd %0, %0\n\t"
+#else
+#define PKS_ADD5 "add %0, %0, %0\n\tadd %0, %0, %0\n\tadd %0, %0, %0\n\tadd %0, %0, %0\n\tadd %0, %0, %0\n\t"
+#endif
+      asm volatile(PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5 PKS_ADD5
+                       PKS_ADD5
+                   : "+r"(x));
+#undef PKS_ADD5
+    }
+    g.push_back(50.0 * static_cast<double>(iters) / static_cast<double>(cpu_ns() - t0));
+  }
+  return percentile(g, 0.5);
+#else
+  return 0.0;
+#endif
+}
+
+// --count VARIANT: the steady-state search of the long-horizon preset in a region marked by
+// two SIGUSR1 (ignored unless a tracer counts the instructions between them,
+// tools/bench-core/count_insns.c): after a warm-up of 400,000 units and a new cycle whose
+// re-scoring 20,000 units absorb, `units` units (10,500 by default: about 95 arms of 105 units
+// and their VOO draws). Then the same region again, timed, 7 times, and the core's clock: so
+// instructions per arm, cycles per arm and their ratio.
+int count_mode(pks_cpu_variant_t v, std::int64_t units) {
+  std::signal(SIGUSR1, SIG_IGN);
+  std::vector<double> ns_per_arm;
+  std::uint64_t arms = 0, steps = 0;
+  for (int rep = 0; rep < 8; ++rep) {  // rep 0: the traced region
+    CapiSearch s;
+    capi_search_start(v, PKS_PRESET_PREDIKCS_LONG, &s);
+    std::uint64_t a = 0, st = 0;
+    s.search(400000, &a, &st);
+    s.cycle(0.2);
+    s.search(20000, &a, &st);
+    const std::int64_t ns = s.search(units, &arms, &steps, rep == 0);
+    if (rep > 0) ns_per_arm.push_back(static_cast<double>(ns) / static_cast<double>(arms));
+  }
+  std::printf("count region: %s variant, %llu arms, %llu rollout steps\n", pks_cpu_variant_name(v),
+              static_cast<unsigned long long>(arms), static_cast<unsigned long long>(steps));
+  std::printf("count region: %.1f ns per arm (median of 7, thread CPU time)\n", percentile(ns_per_arm, 0.5));
+  std::printf("core clock: %.3f GHz (dependent additions)\n", core_ghz());
+  return 0;
 }
 
 // PrediKCT through the C ABI with a forced variant: CPU time per pks_step over 3,000 decisions
@@ -292,12 +371,16 @@ int main(int argc, char** argv) {
   // --profile VARIANT: that variant's search throughput alone, repeated, for a sampling
   // profiler (tools/bench-core/profile_lanes.py); writes nothing.
   const bool search_only = argc == 3 && std::string(argv[2]) == "--search-only";
+  // --count VARIANT [UNITS]: count_mode() (instructions and cycles per arm); writes nothing.
   const bool profile = argc == 4 && std::string(argv[2]) == "--profile";
-  if (argc != 2 && !search_only && !profile) {
-    std::fprintf(stderr, "usage: pks-bench-core OUTDIR [--search-only | --profile baseline|avx2|avx512]\n");
+  const bool count = (argc == 4 || argc == 5) && std::string(argv[2]) == "--count";
+  if (argc != 2 && !search_only && !profile && !count) {
+    std::fprintf(stderr,
+                 "usage: pks-bench-core OUTDIR [--search-only | --profile VARIANT | --count VARIANT [UNITS]]\n"
+                 "  VARIANT: baseline, avx2 or avx512\n");
     return 2;
   }
-  if (profile) {
+  if (profile || count) {
     pks_cpu_variant_t v = PKS_CPU_AUTO;
     for (int k = PKS_CPU_BASELINE; k < PKS_CPU_VARIANT_COUNT; ++k)
       if (std::string(argv[3]) == pks_cpu_variant_name(k)) v = k;
@@ -305,6 +388,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "pks-bench-core: variant '%s' is unknown or this CPU lacks it\n", argv[3]);
       return 2;
     }
+    if (count) return count_mode(v, argc == 5 ? std::atoll(argv[4]) : 10500);
     for (int rep = 0; rep < 10; ++rep) {  // 10 x 7 searches of 400,000 units
       double a = 0.0, st = 0.0;
       capi_throughput(v, &a, &st);
