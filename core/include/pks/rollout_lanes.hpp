@@ -23,8 +23,8 @@
 // Cost: kLanes rollouts of L steps side by side, every part in lanes (atan2 and log too:
 // lanes::vatan2, lanes::vlog); the search's rate against one rollout at a time is in
 // docs/benchmarks.md (make bench).
-// Memory: this object, ~(7 L + 2 L N + 8 N + 73) * kLanes doubles (L = MaxSteps); nothing
-// else, nothing allocated.
+// Memory: this object, ~(13 L + 2 L N + 8 N + 73) * kLanes doubles and 6 L ints (L =
+// MaxSteps); nothing else, nothing allocated.
 #pragma once
 
 #include <cmath>
@@ -83,20 +83,27 @@ struct LaneOps {
   // tails, 4.85% of draws, only where a lane has one). The one lane form of the normals, for
   // normals() and the rollout lanes' words (RolloutLanes::words_to_normals).
   static V normal_of(Mask b) {
-    using C = Rng::NormalCoefficients;
-    // Rng::uniform_open: the top 53 bits, + 0.5, times 2^-53.
+    const V u = uniform_of(b);
+    const V x = Rng::NormalCoefficients::central(u);
+    return lanes::bits(tail_of(u)) != 0u ? with_tail(u, x) : x;
+  }
+  // Its pieces (words_to_normals defers the tails): Rng::uniform_open of the words (the top 53
+  // bits, + 0.5, times 2^-53), the lanes in a tail, and x with those lanes' tail formula.
+  static V uniform_of(Mask b) {
     const V u0 = (lanes::top53(b) + 0.5) * 0x1.0p-53;
-    const V u = lanes::select(u0 < 1.0, u0, lanes::splat(Rng::kBelowOne));
-    V x = C::central(u);
+    return lanes::select(u0 < 1.0, u0, lanes::splat(Rng::kBelowOne));
+  }
+  static Mask tail_of(V u) {
+    using C = Rng::NormalCoefficients;
+    return (u < C::p_low) | (u > 1.0 - C::p_low);
+  }
+  static V with_tail(V u, V x) {
+    using C = Rng::NormalCoefficients;
     const Mask lo = u < C::p_low;
-    const Mask tail = lo | (u > 1.0 - C::p_low);
-    if (lanes::bits(tail) != 0u) {
-      // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
-      const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
-      const V xt = C::tail(t);
-      x = lanes::select(tail, lanes::select(lo, xt, -xt), x);
-    }
-    return x;
+    // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
+    const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
+    const V xt = C::tail(t);
+    return lanes::select(tail_of(u), lanes::select(lo, xt, -xt), x);
   }
 
   // Rng::normal_from_bits of count raw rng words into out[0 .. count): kLanes draws at a time
@@ -171,14 +178,27 @@ class RolloutLanes {
     }
   }
   // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
-  // word, the values of the scalar search's draws), one vector of lanes at a time. Cost: count
-  // LaneOps::normal_of. (Not inlined: its time is its own in make profile.)
+  // word, the values of the scalar search's draws), one vector of lanes at a time: LaneOps::
+  // normal_of's pieces, the same operations. Cost: count normal_of. (Not inlined: its time is
+  // its own in make profile.)
   [[gnu::noinline]] void words_to_normals(int count) {
+    // First every vector's central values, listing the vectors with a tail lane (and their u)
+    // without a branch: a third of them have one at 8 lanes, unpredictably, and the branch's
+    // misses cost more than the list (docs/benchmarks.md). Then the tails of the listed ones.
+    int n = 0;
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
       double* p = &normal[0][0][0] + k * W;
       Mask b;
       __builtin_memcpy(&b, p, sizeof b);
-      lanes::store(p, Ops::normal_of(b));
+      const V u = Ops::uniform_of(b);
+      lanes::store(p, Rng::NormalCoefficients::central(u));
+      lanes::store(tail_u_[n], u);
+      tail_k_[n] = k;
+      n += lanes::bits(Ops::tail_of(u)) != 0u ? 1 : 0;
+    }
+    for (int i = 0; i < n; ++i) {  // bound: 6 MaxSteps
+      double* p = &normal[0][0][0] + tail_k_[i] * W;
+      lanes::store(p, Ops::with_tail(lanes::load(tail_u_[i]), lanes::load(p)));
     }
   }
 
@@ -312,6 +332,9 @@ class RolloutLanes {
   alignas(lanes::kAlign) double inv_d_[6][W];
   alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
   alignas(lanes::kAlign) double gR_[9][W];
+  // words_to_normals' list of the vectors with a tail lane: their u and their draw index.
+  alignas(lanes::kAlign) double tail_u_[6 * MaxSteps][W];
+  int tail_k_[6 * MaxSteps];
   Setup S_;
 };
 
