@@ -181,7 +181,7 @@ pks_controller_t* capi_make(pks_preset_t preset, std::uint64_t seed, pks_cpu_var
 
 // A controller for the search measurements through the C ABI with a forced variant: the
 // long-horizon preset (or `preset`), the four goals of set_goals(), one cycle at the start pose
-// (t = 0.1 s, the operator commanding 0.075 m/s down). *cycle then starts the next cycle at t.
+// (t = 0.1 s, the operator commanding 0.075 m/s down); cycle(t) starts the next cycle at t.
 struct CapiSearch {
   std::unique_ptr<unsigned char[]> mem;
   pks_controller_t* c = nullptr;
