@@ -132,16 +132,25 @@ std::uint64_t compare(const Case& cs, std::uint64_t seed) {
   a->predikcs().settle(&a->rng());
   mismatches += a->rng().next_u64() != b->rng().next_u64();
   std::printf("  %llu arms, %llu rollout steps, %llu lane batches (%llu ended early), "
-              "%ld mismatches\n",
+              "%llu arms with rollouts ahead, %llu of %llu Gaussian draws guessed, %ld mismatches\n",
               static_cast<unsigned long long>(sa.arms_completed),
               static_cast<unsigned long long>(sa.rollout_steps),
               static_cast<unsigned long long>(sa.lane_batches),
-              static_cast<unsigned long long>(sa.lane_settles), mismatches);
+              static_cast<unsigned long long>(sa.lane_settles),
+              static_cast<unsigned long long>(sa.lane_ahead),
+              static_cast<unsigned long long>(sa.voo_guessed),
+              static_cast<unsigned long long>(sa.voo_gaussian), mismatches);
   assert_int_equal(mismatches, 0);
   assert_int_equal(sb.lane_batches, 0);
   // Not vacuous: the lanes ran, and batches were ended midway.
   assert_true(sa.lane_batches > 50);
   assert_true(sa.lane_settles > 5);
+  // Where an arm's last batch has free lanes, the next arm's first rollouts are mostly taken
+  // from them (pks/rollout_lanes.hpp, "ahead").
+  if (cs.p.k % lanes::kLanes != 0) {
+    assert_true(sa.lane_ahead > sa.arms_completed / 4);
+    assert_true(sa.voo_guessed > sa.voo_gaussian / 4);  // and their draws' Voronoi answers
+  }
   return sa.lane_batches;
 }
 

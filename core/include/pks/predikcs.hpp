@@ -33,6 +33,8 @@ struct SearchStats {
   std::uint64_t voo_uniform = 0, voo_gaussian = 0, voo_cell_misses = 0;
   std::uint64_t lane_batches = 0;  // batches of rollouts computed in lanes (rollout_lanes.hpp)
   std::uint64_t lane_settles = 0;  // batches ended early by the next cycle or a reset
+  std::uint64_t lane_ahead = 0;    // arms whose first rollouts were computed ahead
+  std::uint64_t voo_guessed = 0;   // Gaussian draws replayed from a guess (next_target)
 };
 
 // The nullspace pull of eq. 9, z = alpha (q* - q) (continuous joints wrapped), capped at
@@ -131,7 +133,9 @@ class PrediKCS {
     for (int i = 0; i < Profile::kMaxArms; ++i) set_alive(i, false);  // bound: kMaxArms
     work_.active = false;
     batch_.end();
+    batch_.drop_ahead();
     draw_.active = false;
+    guess_.valid = false;
     has_best_ = false;
     best_slot_ = -1;
     incumbent_slot_ = -1;
@@ -147,6 +151,7 @@ class PrediKCS {
   // cycle's operator model, as the scalar search computes them. Cost: one Chain::evaluate and at
   // most 1 + 6 kMaxSteps rng draws.
   void settle(Rng* rng) {
+    batch_.drop_ahead();
     if (!batch_.active()) return;
     const bool mine = work_.active && batch_.holds(work_.rollout);
     batch_.end();
@@ -305,12 +310,27 @@ class PrediKCS {
   struct RolloutBuf {
     double reward[Profile::kMaxSteps];
   };
-  // A Gaussian VOO draw in progress, resumable across units.
+  // A Gaussian VOO draw in progress, resumable across units; replay: the draw a guess recorded
+  // (voo_replay_unit).
   struct Draw {
     bool active = false;
+    bool replay = false;
     int tries = 0;
     Vec closest = Vec::Zero();
     double closest_d = 0.0;
+  };
+  // next_target's guess of the next VOO draw, a Gaussian one: true for a draw that starts with
+  // the rng at `at` in cycle `cycle` while the window and the best arm are as it assumed
+  // (window_version_). Its outcome: `units` units (tries), the target, whether no try fell in
+  // the cell.
+  struct Guess {
+    bool valid = false;
+    std::uint32_t cycle = 0;
+    std::uint64_t version = 0;
+    Rng at;
+    int units = 0;
+    bool miss = false;
+    Vec target = Vec::Zero();
   };
   // The arm being rolled out, resumable across calls.
   struct Work {
@@ -319,6 +339,7 @@ class PrediKCS {
     int rollout = 0;
     int step = 0;
     Vec q0, v0;   // start state of every rollout of this arm
+    std::uint32_t cycle = 0;  // the cycle it started in (q0 and v0 are that cycle's)
     Vec q, v;     // current rollout state
     int goal = -1;
     int cur = 0;  // which of ev[] holds the current state's evaluation
@@ -471,12 +492,14 @@ class PrediKCS {
     best_target_ = a.target;
     best_value_ = a.value;
     has_best_ = true;
+    ++window_version_;
   }
 
   // Alive flag of a slot, mirrored in the Voronoi cells.
   void set_alive(int slot, bool v) {
     arms_[slot].alive = v;
     cells_.set_alive(slot, v);
+    ++window_version_;
   }
 
   // Whether x lies in the Voronoi cell of the best arm: closer to it than to any other alive
@@ -510,50 +533,117 @@ class PrediKCS {
   // Gaussian samples around the best arm until one falls in its Voronoi cell, at most voo_tries
   // tries, then the try closest to the best arm. Each Gaussian try is one unit of search (its
   // Voronoi test costs O(alive arms * N)), so a deadline is never overshot by a whole draw.
-  void voo_unit(Rng* rng) {
+  // (Not inlined: its target vector would sit in run_search's frame, on the stack's deepest
+  // path through rollout_step: 72 bytes more in make embedded.)
+  [[gnu::noinline]] void voo_unit(Rng* rng) {
     if (pending_reeval_) {
       pending_reeval_ = false;
       start_arm(pending_target_);
       return;
     }
+    // A new draw replays the guess if it came true (only where lanes compute ahead: elsewhere
+    // no guess is made, and the constant condition leaves no replay code in the firmware).
+    if (Batch::kAhead && !draw_.active) {
+      draw_.replay = guess_.valid && guess_.cycle == cycle_ && guess_.version == window_version_ &&
+                     guess_.at.same_state(*rng);
+      guess_.valid = false;
+    }
+    Vec x;
+    if (Batch::kAhead && draw_.replay ? voo_replay_unit(rng, &x)
+                                      : voo_draw_unit(&draw_, rng, &x, &stats_))
+      start_arm(x);
+  }
+  // One unit of the Gaussian draw a guess recorded, without its Voronoi tests: the rng words its
+  // live unit takes (the first unit's w test, then one word per normal, N per try), its
+  // counters, and at its last unit the recorded target. tests/core/test_lanes.cpp checks the
+  // search against one rollout at a time, which never replays. O(N).
+  bool voo_replay_unit(Rng* rng, Vec* x) {
+    Draw& D = draw_;
+    if (!D.active) {
+      rng->next_u64();  // the w test's uniform
+      ++stats_.voo_gaussian;
+      ++stats_.voo_guessed;
+      D.active = true;
+      D.tries = 0;
+    }
+    for (int j = 0; j < N; ++j) rng->next_u64();  // bound: N joints (the try's normals)
+    if (++D.tries < guess_.units) return false;
+    D.active = false;
+    D.replay = false;
+    if (guess_.miss) ++stats_.voo_cell_misses;
+    *x = guess_.target;
+    return true;
+  }
+  // One unit of a VOO draw on the draw state D: true once it has chosen the target *x. The one
+  // definition of the draw, for voo_unit and for next_target's prediction (on copies).
+  bool voo_draw_unit(Draw* D, Rng* rng, Vec* x, SearchStats* st) const {
     const bool best_alive = has_best_ && best_slot_ >= 0 && arms_[best_slot_].alive;
-    if (!draw_.active || !best_alive) {
-      draw_.active = false;
+    if (!D->active || !best_alive) {
+      D->active = false;
       // An empty window starts from the current configuration: the arm that keeps the joints
       // where they are, so the search always has the "no reconfiguration" option scored.
       if (!best_alive && count_ == 0) {
-        start_arm(q_now_);
-        return;
+        *x = q_now_;
+        return true;
       }
       if (!best_alive || rng->uniform() < p_.w) {
-        ++stats_.voo_uniform;
-        start_arm(uniform_target(rng));
-        return;
+        ++st->voo_uniform;
+        *x = uniform_target(rng);
+        return true;
       }
-      ++stats_.voo_gaussian;
-      draw_.active = true;
-      draw_.tries = 0;
-      draw_.closest = best_target_;
-      draw_.closest_d = HUGE_VAL;
+      ++st->voo_gaussian;
+      D->active = true;
+      D->tries = 0;
+      D->closest = best_target_;
+      D->closest_d = HUGE_VAL;
     }
-    Vec x;
-    for (int j = 0; j < N; ++j) x(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
-    x = clamp_target(x);
-    if (in_best_cell(x)) {
-      draw_.active = false;
-      start_arm(x);
+    for (int j = 0; j < N; ++j) (*x)(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
+    *x = clamp_target(*x);
+    if (in_best_cell(*x)) {
+      D->active = false;
+      return true;
+    }
+    const double d = cells_.dist2(x->data(), best_target_.data());
+    if (d < D->closest_d) {
+      D->closest_d = d;
+      D->closest = *x;
+    }
+    if (++D->tries >= p_.voo_tries) {
+      D->active = false;
+      ++st->voo_cell_misses;
+      *x = D->closest;
+      return true;
+    }
+    return false;
+  }
+  // The target VOO will draw for the next arm, from the rng at *rng (advanced past the draw), if
+  // the arm in progress completes in this cycle without changing the best arm: the same draw
+  // with that arm alive. A guess only: the rollouts ahead are used only if the next arm has this
+  // target and rng, and a Gaussian draw's outcome (guess_) only if the window and the best arm
+  // are then as assumed (window_version_ one set_alive on). Cost: one VOO draw.
+  void next_target(Rng* rng, Vec* x) {
+    guess_.valid = false;
+    if (pending_reeval_) {
+      *x = pending_target_;
       return;
     }
-    const double d = cells_.dist2(x.data(), best_target_.data());
-    if (d < draw_.closest_d) {
-      draw_.closest_d = d;
-      draw_.closest = x;
+    const Rng at = *rng;
+    Draw D;
+    SearchStats st;
+    int units = 0;
+    cells_.set_alive(work_.slot, true);
+    for (int t = 0; t <= p_.voo_tries; ++t) {  // bound: voo_tries + 1 units
+      ++units;
+      if (voo_draw_unit(&D, rng, x, &st)) break;
     }
-    if (++draw_.tries >= p_.voo_tries) {
-      draw_.active = false;
-      ++stats_.voo_cell_misses;
-      start_arm(draw_.closest);
-    }
+    cells_.set_alive(work_.slot, false);
+    guess_.valid = st.voo_gaussian == 1;
+    guess_.cycle = cycle_;
+    guess_.version = window_version_ + 1;
+    guess_.at = at;
+    guess_.units = units;
+    guess_.miss = st.voo_cell_misses == 1;
+    guess_.target = *x;
   }
 
   // Claims the next ring slot (evicting the oldest arm when the ring is full) and starts the
@@ -576,6 +666,7 @@ class PrediKCS {
     work_.step = 0;
     work_.q0 = q_now_;
     work_.v0 = v_now_;
+    work_.cycle = cycle_;
     evaluate(q_now_, &work_.ev0);
   }
 
@@ -584,7 +675,8 @@ class PrediKCS {
   // by side; each unit of that rollout is then one lockstep step of all of them, and the units
   // of the others only count.
   void rollout_step(Rng* rng) {
-    if (work_.step == 0 && !batch_.holds(work_.rollout) && Batch::usable(p_, *chain_, *op_))
+    if (work_.step == 0 && !batch_.holds(work_.rollout) && Batch::usable(p_, *chain_, *op_) &&
+        !(work_.rollout == 0 && take_ahead(rng)))
       start_lanes(rng);
     if (batch_.holds(work_.rollout)) {
       // The batch's first rollout steps all lanes, one lockstep step per unit (so a unit stays
@@ -649,8 +741,10 @@ class PrediKCS {
   }
   // Starts rollouts work_.rollout .. +kLanes-1 (at most k) of the arm in progress side by
   // side (pks/rollout_lanes.hpp, RolloutBatch). The rng is drawn in the scalar search's order:
-  // each rollout's goal, then its steps' normals. Cost: (1 + 6 L) draws per lane and one
-  // factorization in lanes.
+  // each rollout's goal, then its steps' normals. The arm's last batch fills its free lanes
+  // with the first rollouts of the arm VOO is expected to draw next (next_target), drawn from a
+  // copy of the rng as the scalar search would draw them after this arm. Cost: (1 + 6 L) draws
+  // per lane, one factorization in lanes, and with free lanes one VOO draw.
   void start_lanes(Rng* rng) {
     constexpr int W = lanes::kLanes;
     Arm& a = arms_[work_.slot];
@@ -664,28 +758,66 @@ class PrediKCS {
     S.damping_max = p_.damping_max;
     S.damping_m0 = p_.damping_manip_threshold;
     S.reward = p_.reward;
-    S.target = a.target.data();
     S.q0 = work_.q0.data();
     S.v0 = work_.v0.data();
     S.ev0 = &work_.ev0;
     S.noise_frac = op_->noise_frac();
     S.speed = op_->command_speed();
     S.steps = sz_.steps;
-    for (int l = 0; l < W; ++l) {  // bound: kLanes
-      if (r0 + l >= r1) {  // an idle lane repeats lane 0 (its results are not used)
-        S.goal[l] = S.goal[0];
-        batch_.idle_lane(l, sz_.steps);
-        continue;
-      }
+    for (int l = 0; l < r1 - r0; ++l) {  // bound: kLanes
       batch_.begin_lane(l, *rng);
       Rollout& ro = a.r[r0 + l];
       ro.goal = op_->sample_goal(rng);
       ro.p_gen = op_->goal_probability(ro.goal);
       S.goal[l] = &op_->goal(ro.goal);
+      S.target[l] = a.target.data();
       batch_.draw_normals(l, rng, 6 * sz_.steps);
     }
+    // The lanes ahead: only while the arm's start state is this cycle's (the next arm's).
+    int ahead = r1 == p_.k && work_.cycle == cycle_ ? W - (r1 - r0) : 0;
+    if (ahead > p_.k) ahead = p_.k;
+    Vec next;
+    Rng r = *rng;
+    int goal[W];
+    double p_gen[W];
+    if (ahead > 0) next_target(&r, &next);
+    const Rng at = r;
+    for (int i = 0; i < ahead; ++i) {  // bound: kLanes
+      const int l = r1 - r0 + i;
+      batch_.begin_lane(l, r);
+      goal[i] = op_->sample_goal(&r);
+      p_gen[i] = op_->goal_probability(goal[i]);
+      S.goal[l] = &op_->goal(goal[i]);
+      S.target[l] = next.data();
+      batch_.draw_normals(l, &r, 6 * sz_.steps);
+    }
+    for (int l = r1 - r0 + ahead; l < W; ++l) {  // bound: kLanes
+      // An idle lane repeats lane 0 (its results are not used).
+      S.goal[l] = S.goal[0];
+      S.target[l] = S.target[0];
+      batch_.idle_lane(l, sz_.steps);
+    }
     batch_.begin(S, r0, r1);
+    batch_.plan_ahead(r1 - r0, ahead, cycle_, next.data(), at, r, goal, p_gen);
     ++stats_.lane_batches;
+  }
+  // Whether the first rollouts of the arm in progress were computed ahead (start_lanes): then
+  // the batch holds them, all steps done, and the rng is past their draws, as after start_lanes.
+  bool take_ahead(Rng* rng) {
+    if (work_.cycle != cycle_) return false;
+    const int n = batch_.ahead_for(cycle_, arms_[work_.slot].target.data(), *rng);
+    if (n == 0) return false;
+    int goal[lanes::kLanes];
+    double p_gen[lanes::kLanes];
+    batch_.take_ahead(goal, p_gen, rng);
+    for (int r = 0; r < n; ++r) {  // bound: kLanes
+      Rollout& ro = arms_[work_.slot].r[r];
+      ro.goal = goal[r];
+      ro.p_gen = p_gen[r];
+      lanes_out(r, sz_.steps);
+    }
+    ++stats_.lane_ahead;
+    return true;
   }
 
   // FK, J and the law's factorization at q: the manipulability rule's damping, or with
@@ -762,6 +894,9 @@ class PrediKCS {
   int head_ = 0, count_ = 0;
   Work work_;
   Draw draw_;
+  Guess guess_;
+  // Changes with every alive flag and best arm: what a VOO draw's Voronoi answers depend on.
+  std::uint64_t window_version_ = 0;
   double now_ = 0.0;
   Vec q_now_ = Vec::Zero(), v_now_ = Vec::Zero();
   std::uint32_t cycle_ = 0;

@@ -21,6 +21,11 @@ class Rng {
     for (int i = 0; i < 4; ++i) s_[i] = splitmix64(&x);  // bound: 4 words
   }
 
+  // Whether o is at the same point of the same sequence (its next draws are this one's).
+  bool same_state(const Rng& o) const {
+    return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3];
+  }
+
   std::uint64_t next_u64() {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
     const std::uint64_t t = s_[1] << 17;

@@ -23,7 +23,7 @@
 // Cost: kLanes rollouts of L steps side by side, every part in lanes (atan2 and log too:
 // lanes::vatan2, lanes::vlog); the search's rate against one rollout at a time is in
 // docs/benchmarks.md (make bench).
-// Memory: this object, ~(13 L + 2 L N + 8 N + 73) * kLanes doubles and 6 L ints (L =
+// Memory: this object, ~(13 L + 2 L N + 9 N + 73) * kLanes doubles and 6 L ints (L =
 // MaxSteps); nothing else, nothing allocated.
 #pragma once
 
@@ -128,15 +128,15 @@ struct LaneOps {
   }
 };
 
-// What a batch of rollout lanes starts from (RolloutLanes::begin): one arm's target and start
-// state, each lane's goal, and the search's parameters.
+// What a batch of rollout lanes starts from (RolloutLanes::begin): the start state, each lane's
+// arm target and goal, and the search's parameters.
 template <int N>
 struct LaneSetup {
   const Chain<N>* chain;
   PlantLimits plant;
   double dt, alpha, damping_max, damping_m0;
   RewardWeights reward;
-  const double* target;    // N: the arm's q* (eq. 9)
+  const double* target[lanes::kLanes];  // each lane's arm's q* (eq. 9), N entries
   const double* q0;        // N: start state of every rollout
   const double* v0;        // N
   const ChainEval<N>* ev0; // evaluation at q0
@@ -213,6 +213,9 @@ class RolloutLanes {
       }
     }
     broadcast(*S.ev0);
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      for (int l = 0; l < W; ++l) target_[j][l] = S.target[l][j];  // bound: kLanes
+    }
     for (int i = 0; i < 3; ++i) {  // bound: 3
       for (int l = 0; l < W; ++l) gp_[i][l] = S.goal[l]->p(i);  // bound: kLanes
     }
@@ -280,7 +283,7 @@ class RolloutLanes {
     const JointType* types = S.chain->types();
     V z[N];
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      V dj = S.target[j] - ld(q[j]);
+      V dj = ld(target_[j]) - ld(q[j]);
       if (types[j] == JointType::kContinuous) dj = lanes::wrap_angle(dj);
       z[j] = S.alpha * dj;
     }
@@ -330,6 +333,7 @@ class RolloutLanes {
   alignas(lanes::kAlign) double L_[6][6][W];
   alignas(lanes::kAlign) double d_[6][W];
   alignas(lanes::kAlign) double inv_d_[6][W];
+  alignas(lanes::kAlign) double target_[N][W];  // each lane's arm target
   alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
   alignas(lanes::kAlign) double gR_[9][W];
   // words_to_normals' list of the vectors with a tail lane: their u and their draw index.
@@ -344,11 +348,17 @@ class RolloutLanes {
 // PrediKCS::settle, which goes back to the draws made so far). A profile without lanes
 // (Enabled false) gets the empty specialization below: never usable, never active, nothing
 // stored, so that the search reads the same either way (no `if constexpr` in predikcs.hpp).
+//
+// The lanes an arm's last batch leaves free compute the first rollouts of the arm the search
+// is expected to draw next ("ahead"; docs/design.md, "The next arm's rollouts ahead"). They
+// are used only if that arm turns out to have the same target and start state and to start
+// at the same point of the rng's sequence; then they are the rollouts the search would compute.
 template <int N, int MaxSteps, bool Enabled>
 class RolloutBatch {
  public:
   static constexpr int W = lanes::kLanes;
   using Setup = LaneSetup<N>;
+  static constexpr bool kAhead = true;  // computes rollouts ahead (and so VOO guesses)
 
   // Whether the lanes compute what the scalar rollouts would: the paper's law only (eq. 10
   // undamped away from singularities, no executor, no pull cap), a robot whose generated code
@@ -363,7 +373,7 @@ class RolloutBatch {
   void end() { active_ = false; }
   // Whether rollout r of the arm in progress is one of the batch's.
   bool holds(int r) const { return active_ && r >= r0_ && r < r1_; }
-  int lane_of(int r) const { return r - r0_; }
+  int lane_of(int r) const { return r - r0_ + lane0_; }
   int first() const { return r0_; }
   int last() const { return r1_; }
   int steps_done() const { return steps_done_; }
@@ -381,7 +391,7 @@ class RolloutBatch {
     *rng = r;
   }
   void idle_lane(int l, int steps) { lanes_.copy_words(l, 6 * steps); }
-  // Then the lanes start at S (its pointers valid until the last step). Cost: 6 L normals
+  // Then the lanes start at S (S.chain valid until the last step). Cost: 6 L normals
   // and one factorization in lanes.
   void begin(const Setup& S, int r0, int r1) {
     lanes_.words_to_normals(6 * S.steps);
@@ -389,17 +399,21 @@ class RolloutBatch {
     active_ = true;
     r0_ = r0;
     r1_ = r1;
+    lane0_ = 0;
     steps_done_ = 0;
+    ahead_.ready = false;
   }
   // One lockstep step of every lane; true after the last of `steps`. Cost: one lane step.
   bool step(int steps) {
     lanes_.step(steps_done_);
-    return ++steps_done_ >= steps;
+    if (++steps_done_ < steps) return false;
+    ahead_.ready = ahead_.n > 0;
+    return true;
   }
   // Rollout r's outputs for its first `steps` steps: the rewards and the stored states
   // (at most `states` of them, as floats).
   void out(int r, int steps, int states, double* reward, float (*q)[N]) const {
-    const int l = r - r0_;
+    const int l = lane_of(r);
     for (int st = 0; st < steps; ++st) reward[st] = lanes_.reward_out[st][l];  // bound: MaxSteps
     const int n = steps + 1 < states ? steps + 1 : states;
     for (int st = 0; st < n; ++st)  // bound: states
@@ -413,11 +427,64 @@ class RolloutBatch {
     }
   }
 
+  // The rollouts ahead. Between begin_lane/draw_normals of the free lanes [l0, l0 + n) and
+  // begin(): they are rollouts 0 .. n-1 of an arm with this target, in cycle `cycle`; `at` is
+  // the rng at the first one's start, `after` after the last one's draws, goal and p_gen the
+  // goals they drew. Ready once the batch's lockstep steps are all done.
+  void plan_ahead(int l0, int n, std::uint32_t cycle, const double* target, const Rng& at,
+                  const Rng& after, const int* goal, const double* p_gen) {
+    ahead_.l0 = l0;
+    ahead_.n = n;
+    ahead_.cycle = cycle;
+    for (int j = 0; j < N; ++j) ahead_.target[j] = target[j];  // bound: N joints
+    ahead_.at = at;
+    ahead_.after = after;
+    for (int i = 0; i < n; ++i) {  // bound: kLanes
+      ahead_.goal[i] = goal[i];
+      ahead_.p_gen[i] = p_gen[i];
+    }
+  }
+  // Forgets them (a settle or a reset: the cycle or the window they assumed is gone).
+  void drop_ahead() { ahead_.ready = false; ahead_.n = 0; }
+  // For an arm starting its first rollout in cycle `cycle` with this target and the rng at
+  // `rng`: how many of its rollouts are ready ahead (0 if they are another arm's). O(N).
+  int ahead_for(std::uint32_t cycle, const double* target, const Rng& rng) const {
+    if (active_ || !ahead_.ready || ahead_.cycle != cycle || !ahead_.at.same_state(rng)) return 0;
+    for (int j = 0; j < N; ++j)  // bound: N joints
+      if (!(ahead_.target[j] == target[j])) return 0;
+    return ahead_.n;
+  }
+  // Takes them as the batch of rollouts [0, n) of the arm in progress, all steps done: their
+  // goals (goal, p_gen; n entries) and the rng after their draws, as if drawn now.
+  void take_ahead(int* goal, double* p_gen, Rng* rng) {
+    for (int i = 0; i < ahead_.n; ++i) {  // bound: kLanes
+      goal[i] = ahead_.goal[i];
+      p_gen[i] = ahead_.p_gen[i];
+    }
+    *rng = ahead_.after;
+    active_ = true;
+    r0_ = 0;
+    r1_ = ahead_.n;
+    lane0_ = ahead_.l0;
+    drop_ahead();
+  }
+
  private:
+  struct Ahead {
+    bool ready = false;
+    int l0 = 0, n = 0;
+    std::uint32_t cycle = 0;
+    double target[N] = {};
+    Rng at, after;
+    int goal[W] = {};
+    double p_gen[W] = {};
+  };
   bool active_ = false;
   int r0_ = 0, r1_ = 0;  // rollouts [r0, r1) of the arm in progress
+  int lane0_ = 0;        // the lane of rollout r0
   int steps_done_ = 0;   // lockstep steps computed (during rollout r0: its step count)
   Rng start_[lanes::kLanes];
+  Ahead ahead_;
   RolloutLanes<N, MaxSteps> lanes_;
 };
 
@@ -425,6 +492,7 @@ template <int N, int MaxSteps>
 class RolloutBatch<N, MaxSteps, false> {
  public:
   using Setup = LaneSetup<N>;
+  static constexpr bool kAhead = false;
   template <class OpModel>
   static bool usable(const Params&, const Chain<N>&, const OpModel&) {
     return false;
@@ -444,6 +512,11 @@ class RolloutBatch<N, MaxSteps, false> {
   bool step(int) { return true; }
   void out(int, int, int, double*, float (*)[N]) const {}
   void state(int, int, double*, double*) const {}
+  void plan_ahead(int, int, std::uint32_t, const double*, const Rng&, const Rng&, const int*,
+                  const double*) {}
+  void drop_ahead() {}
+  int ahead_for(std::uint32_t, const double*, const Rng&) const { return 0; }
+  void take_ahead(int*, double*, Rng*) {}
 };
 
 }  // namespace pks
