@@ -74,10 +74,15 @@ template <class T>
   // substep whose velocity has the other sign (or is zero); the first piece is substeps
   // 1 .. i0-1. During the ramp v_i = v0 + s*i*ad; substep m+1 lands on vc.
   // (Only computed where some lane flips, and the second piece only where some lane has one:
-  // a double's branches, as the scalar code was.)
+  // a double's branches, as the scalar code was, and 4 lanes'. With 8 lanes the branches go
+  // either way unpredictably and both pieces are always computed: the AVX-512 search +3% in
+  // seven alternated pairs (docs/benchmarks.md); at 4 lanes, always computing them (with the
+  // joint loop unrolled too) measured 2-3% slower. The selects give each lane its value either
+  // way.)
+  constexpr bool kAlways = lanes::width<T>() >= 8;
   const M flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
   T split = nd;  // substeps in the first piece
-  if (lanes::any(flips)) {
+  if (kAlways || lanes::any(flips)) {
     const T r0 = lanes::vabs(v0) / ad;
     T i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat<T>(0.0), r0)));
     i0 = lanes::select(i0 < r0, i0 + 1.0, i0);  // ceil, no libm
@@ -89,7 +94,7 @@ template <class T>
   qj += d * rs_split;
   if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
   const M second = split < nd;
-  if (lanes::any(second)) {
+  if (kAlways || lanes::any(second)) {
     T q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
     if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
     qj = lanes::select(second, q2, qj);
