@@ -132,6 +132,7 @@ class PrediKCS {
     count_ = 0;
     for (int i = 0; i < Profile::kMaxArms; ++i) set_alive(i, false);  // bound: kMaxArms
     work_.active = false;
+    work_.ev0_set = false;
     batch_.end();
     batch_.drop_ahead();
     draw_.active = false;
@@ -345,6 +346,8 @@ class PrediKCS {
     int cur = 0;  // which of ev[] holds the current state's evaluation
     ChainEval<N> ev[2];
     ChainEval<N> ev0;  // evaluation at the start state, shared by the arm's k rollouts
+    bool ev0_set = false;  // ev0 is the evaluation at q_now_ of cycle ev0_cycle
+    std::uint32_t ev0_cycle = 0;
   };
 
   int slot_at(int i) const {  // i-th oldest
@@ -667,7 +670,12 @@ class PrediKCS {
     work_.q0 = q_now_;
     work_.v0 = v_now_;
     work_.cycle = cycle_;
-    evaluate(q_now_, &work_.ev0);
+    // Every arm of a cycle starts from its state: evaluated once per cycle.
+    if (!work_.ev0_set || work_.ev0_cycle != cycle_) {
+      evaluate(q_now_, &work_.ev0);
+      work_.ev0_set = true;
+      work_.ev0_cycle = cycle_;
+    }
   }
 
   // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need. With
