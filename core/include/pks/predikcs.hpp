@@ -806,7 +806,7 @@ class PrediKCS {
       batch_.idle_lane(l, sz_.steps);
     }
     batch_.begin(S, r0, r1);
-    batch_.plan_ahead(r1 - r0, ahead, cycle_, next.data(), at, r, goal, p_gen);
+    if (ahead > 0) batch_.plan_ahead(r1 - r0, ahead, cycle_, next.data(), at, r, goal, p_gen);
     ++stats_.lane_batches;
   }
   // Whether the first rollouts of the arm in progress were computed ahead (start_lanes): then

@@ -401,7 +401,7 @@ class RolloutBatch {
     r1_ = r1;
     lane0_ = 0;
     steps_done_ = 0;
-    ahead_.ready = false;
+    drop_ahead();  // until plan_ahead
   }
   // One lockstep step of every lane; true after the last of `steps`. Cost: one lane step.
   bool step(int steps) {
@@ -427,8 +427,9 @@ class RolloutBatch {
     }
   }
 
-  // The rollouts ahead. Between begin_lane/draw_normals of the free lanes [l0, l0 + n) and
-  // begin(): they are rollouts 0 .. n-1 of an arm with this target, in cycle `cycle`; `at` is
+  // The rollouts ahead, after begin() (their lanes' words drawn before it, with begin_lane and
+  // draw_normals): lanes [l0, l0 + n) hold rollouts 0 .. n-1 of an arm with this target, n > 0,
+  // in cycle `cycle`; `at` is
   // the rng at the first one's start, `after` after the last one's draws, goal and p_gen the
   // goals they drew. Ready once the batch's lockstep steps are all done.
   void plan_ahead(int l0, int n, std::uint32_t cycle, const double* target, const Rng& at,
