@@ -132,7 +132,8 @@ std::uint64_t compare(const Case& cs, std::uint64_t seed) {
   a->predikcs().settle(&a->rng());
   mismatches += a->rng().next_u64() != b->rng().next_u64();
   std::printf("  %llu arms, %llu rollout steps, %llu lane batches (%llu ended early), "
-              "%llu arms with rollouts ahead, %llu of %llu Gaussian draws guessed, %ld mismatches\n",
+              "%llu arms with rollouts ahead, %llu of %llu Gaussian draws guessed, "
+              "%ld mismatches\n",
               static_cast<unsigned long long>(sa.arms_completed),
               static_cast<unsigned long long>(sa.rollout_steps),
               static_cast<unsigned long long>(sa.lane_batches),

@@ -6,9 +6,11 @@
 //
 // The search is resumable and spends its budget in units: one unit is one rollout step (with
 // rollout lanes: one lockstep step of the batch, the first also drawing the batch's random
-// numbers; the batch's other rollouts' units only count), one re-evaluation of a stored arm,
-// or one VOO try of a new arm. Between units the caller may
-// check a deadline. Capacities come from the Profile; nothing is allocated.
+// numbers; the batch's other rollouts' units only count, and so do those of the rollouts an
+// earlier batch computed ahead in its free lanes), one re-evaluation of a stored arm, or one
+// VOO try of a new arm (a try replayed from its guess: without its Voronoi scan). Between
+// units the caller may check a deadline. Capacities come from the Profile; nothing is
+// allocated.
 #pragma once
 
 #include <cmath>
