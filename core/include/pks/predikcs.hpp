@@ -348,8 +348,7 @@ class PrediKCS {
     int cur = 0;  // which of ev[] holds the current state's evaluation
     ChainEval<N> ev[2];
     ChainEval<N> ev0;  // evaluation at the start state, shared by the arm's k rollouts
-    bool ev0_set = false;  // ev0 is the evaluation at q_now_ of cycle ev0_cycle
-    std::uint32_t ev0_cycle = 0;
+    bool ev0_set = false;  // ev0 is the evaluation at the start state of cycle `cycle`
   };
 
   int slot_at(int i) const {  // i-th oldest
@@ -671,13 +670,12 @@ class PrediKCS {
     work_.step = 0;
     work_.q0 = q_now_;
     work_.v0 = v_now_;
-    work_.cycle = cycle_;
     // Every arm of a cycle starts from its state: evaluated once per cycle.
-    if (!work_.ev0_set || work_.ev0_cycle != cycle_) {
+    if (!work_.ev0_set || work_.cycle != cycle_) {
       evaluate(q_now_, &work_.ev0);
       work_.ev0_set = true;
-      work_.ev0_cycle = cycle_;
     }
+    work_.cycle = cycle_;
   }
 
   // One step of eq. 11 for the arm in progress, storing what alignment and eq. 12 need. With
@@ -814,7 +812,8 @@ class PrediKCS {
   // Whether the first rollouts of the arm in progress were computed ahead (start_lanes): then
   // the batch holds them, all steps done, and the rng is past their draws, as after start_lanes.
   bool take_ahead(Rng* rng) {
-    if (work_.cycle != cycle_) return false;
+    // (The cycle's check covers the arm's start state: rollouts ahead are made only for an
+    // arm started in their cycle, and this arm started after them.)
     const int n = batch_.ahead_for(cycle_, arms_[work_.slot].target.data(), *rng);
     if (n == 0) return false;
     int goal[lanes::kLanes];
