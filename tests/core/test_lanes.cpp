@@ -150,7 +150,7 @@ std::uint64_t compare(const Case& cs, std::uint64_t seed) {
   // from them (pks/rollout_lanes.hpp, "ahead").
   if (cs.p.k % lanes::kLanes != 0) {
     assert_true(sa.lane_ahead > sa.arms_completed / 4);
-    assert_true(sa.voo_guessed > sa.voo_gaussian / 4);  // and their draws' Voronoi answers
+    assert_true(sa.voo_guessed > sa.voo_gaussian / 4);  // and the guessed VOO draws replayed
   }
   return sa.lane_batches;
 }

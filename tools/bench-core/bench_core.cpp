@@ -108,8 +108,9 @@ StepInput<N> input(const Vec& q, double t) {
 }
 
 // Search throughput: search() of 400,000 units, 7 times; medians of arms/s and steps/s (CPU).
+// stats (if given): the search's counters after the last.
 template <class P>
-void throughput(double* arms, double* steps) {
+void throughput(double* arms, double* steps, SearchStats* stats = nullptr) {
   auto c = make<P>(Preset::kPrediKCSLong, 2);
   Vec q = start_pose();
   StepOutput<N> o;
@@ -131,6 +132,7 @@ void throughput(double* arms, double* steps) {
   }
   *arms = percentile(rates_arms, 0.5);
   *steps = percentile(rates_steps, 0.5);
+  if (stats) *stats = c->predikcs().stats();
 }
 
 // PrediKCT: CPU time per decision over 3,000 decisions; median and p99.9 in us.
@@ -506,10 +508,28 @@ int main(int argc, char** argv) {
     if (search_only) return 0;
     {  // the core linked directly (tools and tests do): the baseline instructions, lanes on
       double ac = 0.0, sc = 0.0;
-      throughput<Profile>(&ac, &sc);
+      SearchStats st;
+      throughput<Profile>(&ac, &sc, &st);
       j.add("predikcs_arms_per_s_core_baseline_lanes", ac);
       std::printf("PrediKCS search, the core linked directly (the tools' build: baseline x86-64, "
                   "8 lanes in SSE2, unless PKS_NATIVE): %.0f arms/s\n", ac);
+      // The lanes' bookkeeping (the same search as every variant's; docs/design.md, "The next
+      // arm's rollouts ahead"): batches per arm, arms whose first rollouts were computed
+      // ahead, Gaussian VOO draws replayed from a guess and those whose tries all missed.
+      const auto frac = [](std::uint64_t a, std::uint64_t b) {
+        return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+      };
+      const double per_arm = frac(st.lane_batches, st.arms_completed);
+      const double ahead = frac(st.lane_ahead, st.arms_completed);
+      const double replayed = frac(st.voo_guessed, st.voo_gaussian);
+      const double missed = frac(st.voo_cell_misses, st.voo_gaussian);
+      j.add("predikcs_lane_batches_per_arm", per_arm);
+      j.add("predikcs_arms_ahead_fraction", ahead);
+      j.add("predikcs_voo_replayed_fraction", replayed);
+      std::printf("  its lanes: %.3f batches per arm, %.1f%% of arms with rollouts ahead, %.1f%% of "
+                  "Gaussian VOO draws replayed, %.1f%% missing the cell (%llu arms)\n",
+                  per_arm, 100.0 * ahead, 100.0 * replayed, 100.0 * missed,
+                  static_cast<unsigned long long>(st.arms_completed));
     }
     auto c = make(Preset::kPrediKCSLong, 2);
     {
