@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
 # predikcs: the front door. `make` builds everything into build/ (programs in build/bin/).
 #   make demo    installs what it misses, builds, runs the main job: a quick simulated user study
-#                (docs/study.md) into build/demo/, its table printed, its figures written
-#   make study   the full simulated study (12 participants) and the replay of the real
+#                (docs/study.md) into build/demo/fetch-paper/, its table printed, its figures
+#                written, then the recommended preset's bars (build/demo/bars.md)
+#   make study   the full simulated study (24 participants) and the replay of the real
 #                recordings into build/study/; make study-sensitivity the sensitivity runs;
 #                make study-golden rewrites the golden test's checksums (tests/study/golden/)
 #   make test    installs what it misses, builds (release and ASan+UBSan), runs every test
@@ -154,9 +155,15 @@ embedded: build
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
-# The paper's study with 4 simulated participants (at most ~5 min on 2 cores).
+# The paper's study with 4 simulated participants, every controller of make study's fetch-paper
+# run (the paper's seven, the executor's baselines and the recommended preset `predikcs`), then
+# the preset's bars (~1 min on 2 cores after the build).
 demo: build
-	$(BUILD)/bin/pks-study --scenario scenarios/fetch-paper.scenario --participants 4 --out $(BUILD)/demo
+	rm -rf $(BUILD)/demo
+	$(BUILD)/bin/pks-study --scenario scenarios/study-fetch-paper.scenario --participants 4 \
+		--out $(BUILD)/demo/fetch-paper
+	/usr/bin/python3 tools/study/pks-study-bars $(BUILD)/demo
+	@echo "make demo: 4 participants are too few for the bars' p < 0.05; make study runs 24 (docs/study.md)"
 
 # The study of docs/study.md (issue 15): 24 participants on the paper's scenario at 10 and 100 Hz
 # and on every held-out scenario, every controller (scenarios/study-*.scenario add the
