@@ -773,13 +773,8 @@ class PrediKCS {
     S.speed = op_->command_speed();
     S.steps = sz_.steps;
     for (int l = 0; l < r1 - r0; ++l) {  // bound: kLanes
-      batch_.begin_lane(l, *rng);
       Rollout& ro = a.r[r0 + l];
-      ro.goal = op_->sample_goal(rng);
-      ro.p_gen = op_->goal_probability(ro.goal);
-      S.goal[l] = &op_->goal(ro.goal);
-      S.target[l] = a.target.data();
-      batch_.draw_normals(l, rng, 6 * sz_.steps);
+      fill_lane(l, a.target, rng, &S, &ro.goal, &ro.p_gen);
     }
     // The lanes ahead: only while the arm's start state is this cycle's (the next arm's).
     int ahead = r1 == p_.k && work_.cycle == cycle_ ? W - (r1 - r0) : 0;
@@ -790,15 +785,8 @@ class PrediKCS {
     double p_gen[W];
     if (ahead > 0) next_target(&r, &next);
     const Rng at = r;
-    for (int i = 0; i < ahead; ++i) {  // bound: kLanes
-      const int l = r1 - r0 + i;
-      batch_.begin_lane(l, r);
-      goal[i] = op_->sample_goal(&r);
-      p_gen[i] = op_->goal_probability(goal[i]);
-      S.goal[l] = &op_->goal(goal[i]);
-      S.target[l] = next.data();
-      batch_.draw_normals(l, &r, 6 * sz_.steps);
-    }
+    for (int i = 0; i < ahead; ++i)  // bound: kLanes
+      fill_lane(r1 - r0 + i, next, &r, &S, &goal[i], &p_gen[i]);
     for (int l = r1 - r0 + ahead; l < W; ++l) {  // bound: kLanes
       // An idle lane repeats lane 0 (its results are not used).
       S.goal[l] = S.goal[0];
@@ -808,6 +796,17 @@ class PrediKCS {
     batch_.begin(S, r0, r1);
     if (ahead > 0) batch_.plan_ahead(r1 - r0, ahead, cycle_, next.data(), at, r, goal, p_gen);
     ++stats_.lane_batches;
+  }
+  // Lane l of a batch starting: a rollout toward `target` drawn from *rng in the scalar
+  // search's order (its goal, then its steps' normals), its goal and p(goal) into *goal, *p_gen.
+  void fill_lane(int l, const Vec& target, Rng* rng, LaneSetup<N>* S, int* goal,
+                 double* p_gen) {
+    batch_.begin_lane(l, *rng);
+    *goal = op_->sample_goal(rng);
+    *p_gen = op_->goal_probability(*goal);
+    S->goal[l] = &op_->goal(*goal);
+    S->target[l] = target.data();
+    batch_.draw_normals(l, rng, 6 * sz_.steps);
   }
   // Whether the first rollouts of the arm in progress were computed ahead (start_lanes): then
   // the batch holds them, all steps done, and the rng is past their draws, as after start_lanes.
