@@ -11,6 +11,7 @@
 #   make bench-original ORIGINAL=DIR [ORIGINAL_KCT=DIR2]  the authors' PrediKCS search (DIR: a
 #                checkout of hri-ironlab/ros-predikcs) and PrediKCT (DIR2: of hri-ironlab/predikct)
 #                built alone and measured beside ours on this machine
+#   make bench-levers  what the three changes left that alter results would give at best (AVX-512)
 #   make fuzz    the libFuzzer harnesses (clang, ASan+UBSan) for FUZZ_SECONDS each (default 60),
 #                or until FUZZ_RUNS executions each if that comes first, FUZZ_JOBS of them at
 #                once (default 1), only those matching FUZZ_ONLY (a regex; docs/testing.md);
@@ -40,7 +41,7 @@ FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile profile-build profile-count bench-original \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile profile-build profile-count bench-levers bench-original \
 	study-sensitivity \
 	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
@@ -210,6 +211,11 @@ bench: build
 # The authors' PrediKCS search measured beside ours on this machine (docs/benchmarks.md, "The
 # original measured on this machine"): ORIGINAL is a checkout of hri-ironlab/ros-predikcs,
 # ORIGINAL_KCT of hri-ironlab/predikct (PrediKCT's decision); either or both.
+# The three changes left that alter results, at their upper bound (docs/benchmarks.md, "What
+# this says about the goal"): two worktrees of HEAD, built and alternated on core 1, ~5 min.
+bench-levers:
+	tools/bench-core/levers.sh
+
 bench-original: build
 	@[ -n "$(ORIGINAL)$(ORIGINAL_KCT)" ] || { echo "make bench-original ORIGINAL=DIR [ORIGINAL_KCT=DIR2]: DIR a checkout of https://github.com/hri-ironlab/ros-predikcs, DIR2 of https://github.com/hri-ironlab/predikct"; exit 2; }
 	if [ -n "$(ORIGINAL)" ]; then PKS_BUILD=$(BUILD) tools/bench-original/run.sh $(ORIGINAL); fi
