@@ -14,11 +14,11 @@
 # (`pks-bench-core DIR --search-only`); prints each rate, the medians and the ratio. The edits
 # are made by exact text replacement and the script stops if the code they expect has moved.
 #
-# usage: tools/bench-core/levers.sh [RUNS=5] [CORE=1]   (make bench-levers; ~3 minutes of builds)
+# usage: tools/bench-core/levers.sh [RUNS=5] [CORE=1]   (make bench-levers; ~2 minutes)
 set -eu
 runs=${1:-5}
 core=${2:-1}
-top=$(git rev-parse --show-toplevel)
+top=$(git rev-parse --show-toplevel 2>/dev/null) || { echo "levers.sh: needs a git checkout (it makes worktrees of HEAD)" >&2; exit 2; }
 tmp=$(mktemp -d /tmp/pks-levers.XXXXXX)
 cleanup() {
   git -C "$top" worktree remove --force "$tmp/base" 2>/dev/null || true
