@@ -191,13 +191,16 @@ study-sensitivity: build
 	  $(BUILD)/bin/pks-study --scenario scenarios/$$s.scenario --out $(BUILD)/study/$$s || exit 1; \
 	done
 
-# Offline reward-weight tuning (docs/tuning.md): training on scenarios/tune-train-*, then the
+# Offline reward-weight tuning (docs/tuning.md): training on TUNE_TRAIN (tune-train-a and -b,
+# the scenarios tuning/fetch.weights was tuned on; tune-train-c, written later, chose the
+# recommended preset's law damping with pks-study and is not part of this run), then the
 # held-out comparison (paper vs tuned weights) on scenarios/tune-heldout-*, into build/tune/
 # (weights.txt, predikcs_reward_tuned.h, training.json, report.json). To adopt the result:
 # cp build/tune/weights.txt tuning/fetch.weights; cp build/tune/predikcs_reward_tuned.h tuning/
 TUNE_SEED ?= 1
+TUNE_TRAIN ?= scenarios/tune-train-a.scenario scenarios/tune-train-b.scenario
 tune: build
-	$(BUILD)/bin/pks-tune $(foreach s,$(sort $(wildcard scenarios/tune-train-*.scenario)),--train $(s)) \
+	$(BUILD)/bin/pks-tune $(foreach s,$(TUNE_TRAIN),--train $(s)) \
 		$(foreach s,$(sort $(wildcard scenarios/tune-heldout-*.scenario)),--heldout $(s)) \
 		--seed $(TUNE_SEED) --jobs $(JOBS) --out $(BUILD)/tune
 

@@ -211,7 +211,7 @@ class OperatorModel {
   // Samples a command at end-effector pose `ee` (section 4.2.2 for the goal model). `goal` is
   // the rollout's goal from sample_goal() (ignored by the line model). `current` is the
   // operator's current twist (used by the line model; the goal model uses only its magnitude).
-  // Cost: one rotation log and 6 normals (gamepad: two rotation logs, 3 normals).
+  // Cost: one rotation log and 6 normals (gamepad: one rotation log, 3 normals).
   Vec6 sample_command(const Pose& ee, int goal, Rng* rng) const {
     Vec6 u;
     if (kind_ == OperatorModelKind::kGamepad && uses_goals() && goal >= 0) {
