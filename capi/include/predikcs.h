@@ -30,7 +30,8 @@
  *   - Validation: NULL pointers, sizes, alignment, NaN and infinity anywhere, values outside their
  *     documented ranges, time going backwards and calls out of order are all detected; each has
  *     its own status. When several problems are present, the first in this order is reported:
- *     NULL controller, not initialised, other NULL pointers, re-entrant call, size, NaN/Inf,
+ *     NULL controller, not initialised, other NULL pointers, re-entrant call (pks_step checks
+ *     re-entry before its other pointers), size, NaN/Inf,
  *     bad enum, out of range / no clock, joint out of range, time backwards, twist from the
  *     future, out of order.
  *   - Threads and interrupts: functions on different controllers are independent and may run
@@ -554,7 +555,8 @@ typedef struct pks_budget_t {
  * zero as its last output: the next cycle's stale ramp and acceleration limit start from it
  * (the search memory is kept). Two exceptions change nothing: a NULL out (nothing to command)
  * and PKS_ERR_REENTRANT (the outer call's output is what gets commanded).
- * Work: the fast path (one FK + Jacobian, two 6x6 Cholesky factorizations, O(N) guards; with
+ * Work: the fast path (one FK + Jacobian, one 6x6 Cholesky factorization and a second for a
+ * damped law (damped, law_damping), O(N) guards; with
  * sns = 1 at most min(sns_max_iterations, N - 5) more factorizations and a few solves per run,
  * at most two runs, when joints saturate; with the servo rules one more FK + Jacobian and
  * factorization and two condition-number iterations of 32 steps; PrediKCT: one tree of at
