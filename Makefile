@@ -215,8 +215,9 @@ bench: build
 # original measured on this machine"): ORIGINAL is a checkout of hri-ironlab/ros-predikcs,
 # ORIGINAL_KCT of hri-ironlab/predikct (PrediKCT's decision); either or both.
 # The three changes left that alter results, at their upper bound (docs/benchmarks.md, "What
-# this says about the goal"): two worktrees of HEAD, built and alternated on core 1, ~5 min.
+# this says about the goal"): two worktrees of HEAD, built and alternated on core 1, ~2 min.
 bench-levers:
+	@tools/deps.sh build bench
 	tools/bench-core/levers.sh
 
 bench-original: build

@@ -49,7 +49,7 @@ edit('core/include/pks/rollout_lanes.hpp',
 EOF
 for w in base levers; do
   echo "building $w (Release, pks-bench-core) ..."
-  cmake -S "$tmp/$w" -B "$tmp/$w/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$tmp/$w" -B "$tmp/$w/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$tmp/$w/build" -j 2 --target pks-bench-core >/dev/null
 done
 mkdir -p "$tmp/out"
