@@ -156,25 +156,24 @@ class RolloutLanes {
 
   using Setup = LaneSetup<N>;
 
-  // Inputs: normal[s][i][l] is the i-th normal draw of step s of lane l, in the order
+  // Inputs: normal[6 s + i][l] is the i-th normal draw of step s of lane l, in the order
   // sample_command draws them. It first holds the raw rng words (set_word), which
-  // words_to_normals turns into the normals in place, kLanes lanes' draws side by side.
-  alignas(lanes::kAlign) double normal[MaxSteps][6][W];
+  // words_to_normals turns into the normals in place, kLanes lanes' draws side by side. (One
+  // row per draw, so that every access stays inside its row: pointer arithmetic across the
+  // rows of a [MaxSteps][6][W] array is undefined, and g++ 12 warned of it in a variant.)
+  alignas(lanes::kAlign) double normal[MaxSteps * 6][W];
   // Outputs: the reward of each step, and the state before each step (hist[s]; hist[L] after
   // the last), for storing alignment states and for continuing a lane in scalar code.
   alignas(lanes::kAlign) double reward_out[MaxSteps][W];
   alignas(lanes::kAlign) double q_hist[MaxSteps + 1][N][W];
   alignas(lanes::kAlign) double v_hist[MaxSteps + 1][N][W];
 
-  // Lane l's k-th rng word (k = 6 s + i: normal[s][i][l]'s draw), its bits kept as they are.
-  void set_word(int k, int l, std::uint64_t w) {
-    __builtin_memcpy(&normal[0][0][0] + k * W + l, &w, sizeof w);
-  }
+  // Lane l's k-th rng word (k = 6 s + i: normal[k][l]'s draw), its bits kept as they are.
+  void set_word(int k, int l, std::uint64_t w) { __builtin_memcpy(&normal[k][l], &w, sizeof w); }
   // Lane l's words 0 .. count-1 copied from lane 0's (an idle lane).
   void copy_words(int l, int count) {
-    double* w = &normal[0][0][0];
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
-      __builtin_memcpy(w + k * W + l, w + k * W, sizeof(double));
+      __builtin_memcpy(&normal[k][l], &normal[k][0], sizeof(double));
     }
   }
   // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
@@ -187,7 +186,7 @@ class RolloutLanes {
     // misses cost more than the list (docs/benchmarks.md). Then the tails of the listed ones.
     int n = 0;
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
-      double* p = &normal[0][0][0] + k * W;
+      double* p = normal[k];
       Mask b;
       __builtin_memcpy(&b, p, sizeof b);
       const V u = Ops::uniform_of(b);
@@ -197,7 +196,7 @@ class RolloutLanes {
       n += lanes::bits(Ops::tail_of(u)) != 0u ? 1 : 0;
     }
     for (int i = 0; i < n; ++i) {  // bound: 6 MaxSteps
-      double* p = &normal[0][0][0] + tail_k_[i] * W;
+      double* p = normal[tail_k_[i]];
       lanes::store(p, Ops::with_tail(lanes::load(tail_u_[i]), lanes::load(p)));
     }
   }
@@ -273,7 +272,7 @@ class RolloutLanes {
   void command(const Setup& S, int s, V* u) const {
     V ustar[6], nrm[6];
     twist_toward<V>(&pos_[0][0], &R_[0][0], &gp_[0][0], &gR_[0][0], ustar);
-    for (int i = 0; i < 6; ++i) nrm[i] = ld(normal[s][i]);  // bound: 6
+    for (int i = 0; i < 6; ++i) nrm[i] = ld(normal[6 * s + i]);  // bound: 6
     goal_model_command<V>(ustar, nrm, S.noise_frac, S.speed, u);
   }
 
