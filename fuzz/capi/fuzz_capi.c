@@ -411,8 +411,15 @@ static void op_nulls(model_t* m, pks_fuzz_src_t* s) {
   }
   PKS_FUZZ_CHECK(st == PKS_ERR_NULL, "NULL status");
   note(m, st);
-  /* A step with a NULL input commanded zero: the checker learns it like any error. */
-  if (out.status == PKS_ERR_NULL) pks_checker_step(&m->checker, NULL, PKS_ERR_NULL, &out);
+  /* A step with a NULL input commanded zero: the checker learns it like any error, and checks
+   * that output (zero, no flags) as it checks every other. */
+  if (out.status == PKS_ERR_NULL) {
+    const char* why = pks_checker_step(&m->checker, NULL, PKS_ERR_NULL, &out);
+    if (why != NULL) {
+      fprintf(stderr, "pks_step output (NULL input): %s\n", why);
+      abort();
+    }
+  }
 }
 
 static void op_garbage_handle(pks_fuzz_src_t* s, const model_t* m) {

@@ -256,12 +256,23 @@ EOF
     log "the guest printed nothing: stopped (see the accelerator line above; --accel tcg forces TCG)"; guest_rc=97
   elif (( qrc % 2 == 1 )); then
     guest_rc=$(( (qrc - 1) / 2 ))
+    # qemu's own errors (a bad option, a kernel it cannot load, a broken accelerator) also exit
+    # with 1, which reads as "0 failed": the guest's status counts only with the guest's own
+    # summary line, for at least one scenario, that says the same.
+    summary=$(tr -d '\r' < "$out/console.log" 2>/dev/null | sed -n 's/^can-test: \([0-9]*\) passed, \([0-9]*\) failed$/\1 \2/p' | tail -1)
+    if [[ -z "$summary" ]]; then
+      log "qemu exited with $qrc, but the guest printed no summary (qemu's own error?)"; guest_rc=96
+    elif [[ "${summary#* }" != "$guest_rc" || $(( ${summary% *} + ${summary#* } )) -lt 1 ]]; then
+      log "qemu's status says $guest_rc failed, the guest's summary '$summary' (passed failed)"; guest_rc=95
+    fi
   else
     log "qemu exited with $qrc without the guest's status (kernel panic?)"; guest_rc=98
   fi
-  if [[ -s "$out/serial1.txt" ]]; then
-    sed -n '/^====/q;p' "$out/serial1.txt" | tr -d '\r' | base64 -d | gzip -dc | tar -C "$out" -xf - ||
-      log "could not unpack the guest's files"
+  # The captures come back on the second serial port; without them the python-can checks below
+  # would find nothing to check and pass, so a failed unpack fails the run.
+  if ! { [[ -s "$out/serial1.txt" ]] &&
+         sed -n '/^====/q;p' "$out/serial1.txt" | tr -d '\r' | base64 -d | gzip -dc | tar -C "$out" -xf -; }; then
+    log "could not unpack the guest's files (logs and captures)"; unpack_failed=1
   fi
 fi
 
@@ -281,6 +292,7 @@ if [[ $demo -eq 1 ]]; then
 else
   run_checks
   checks_rc=$?
+  [[ ${unpack_failed:-0} -eq 0 ]] || checks_rc=1
 fi
 set -e
 t_end=$(date +%s.%N)

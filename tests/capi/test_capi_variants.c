@@ -174,6 +174,8 @@ static void test_every_variant_equals_baseline(void** state) {
     free(base.out);
   }
   printf("%d variant runs compared with the baseline\n", compared);
+  /* Not vacuous where the CPU runs a variant (every case compared with each it runs). */
+  if (pks_cpu_variant_auto() != PKS_CPU_BASELINE) assert_true(compared >= (int)N_CASES);
 }
 
 static void test_auto_and_refusals(void** state) {

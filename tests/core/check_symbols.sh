@@ -8,7 +8,9 @@ bad='^(malloc|calloc|realloc|free|aligned_alloc|posix_memalign|memalign|_Znwm|_Z
 status=0
 for lib in "$@"; do
   [[ -f "$lib" ]] || { echo "check_symbols: no such file: $lib" >&2; exit 2; }
-  hits=$(nm -u --format=just-symbols "$lib" 2>/dev/null | sed 's/@.*//' | grep -E "$bad" | sort -u || true)
+  # nm on its own, so that a file it cannot read fails the check instead of passing as clean.
+  syms=$(nm -u --format=just-symbols "$lib") || { echo "check_symbols: nm cannot read $lib" >&2; exit 2; }
+  hits=$(printf '%s\n' "$syms" | sed 's/@.*//' | grep -E "$bad" | sort -u || true)
   if [[ -n "$hits" ]]; then
     echo "FAIL $lib references forbidden symbols:" >&2
     echo "$hits" | sed 's/^/    /' >&2

@@ -18,7 +18,7 @@ using namespace pks_test;
 static long g_cycles = 100000;
 
 // Checks every guarantee of one output; returns the nullspace leak |J qdot - J J^+ u| as a
-// fraction of its bound.
+// fraction of its bound, or -1 where the leak is not measured (the flags or boxes below).
 // With the executor (sns), the leak is measured only where no box binds (every joint strictly
 // inside its velocity, position and acceleration box, the twist not scaled): elsewhere the
 // executor holds joints and the law's J^+ u is not what it must produce. `prev` is the last
@@ -36,17 +36,17 @@ static double check_output(const Ctl& c, const StepInput<N>& in, const StepOutpu
   }
   const std::uint32_t unclean = kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist |
                                 kFlagAccelLimited | kFlagOutsideLimits;
-  if (out.flags & unclean) return 0.0;
+  if (out.flags & unclean) return -1.0;
   if (c.params().sns) {
     if (out.task_scale < 1.0 ||
         (out.flags & (kFlagTwistScaled | kFlagTwistBent | kFlagNullspaceScaled)))
-      return 0.0;
+      return -1.0;
     const double T = c.params().period_s, dv = c.params().accel_limit * T, m = 1e-9;
     for (int j = 0; j < N; ++j) {
       const double v = out.qdot(j);
-      if (std::fabs(v) >= ch.velocity()[j] - m || std::fabs(v - prev(j)) >= dv - m) return 0.0;
+      if (std::fabs(v) >= ch.velocity()[j] - m || std::fabs(v - prev(j)) >= dv - m) return -1.0;
       if (ch.bounded(j) && (in.q(j) + v * T >= ch.upper()[j] - m || in.q(j) + v * T <= ch.lower()[j] + m))
-        return 0.0;
+        return -1.0;
     }
   }
   ChainEval<N> ev;
@@ -114,13 +114,13 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
     const double leak = check_output(*c, in, out, prev, zmax);
     prev = out.qdot;
     if (out.flags & (kFlagStale | kFlagZeroTwist)) zmax = 0.0;
-    if (!(out.flags & (kFlagSaturated | kFlagNearSingular | kFlagStale | kFlagZeroTwist))) ++clean;
+    if (leak >= 0.0) ++clean;  // the leak was measured on this output
     worst_leak = leak > worst_leak ? leak : worst_leak;
     if (in.twist.squaredNorm() == 0.0 && !(out.flags & kFlagStale))
       assert_true(out.qdot.squaredNorm() == 0.0);  // no nullspace drift when the operator stops
     q = q + out.qdot * c->params().period_s;
   }
-  std::printf("  clean outputs %ld, with a nullspace target %ld, worst nullspace twist leak / its bound %.3g\n",
+  std::printf("  outputs whose leak was measured %ld, with a nullspace target %ld, worst nullspace twist leak / its bound %.3g\n",
               clean, with_target, worst_leak);
   if (preset == Preset::kPrediKCSShort || preset == Preset::kPrediKCSLong)
     assert_true(with_target > cycles / 2);

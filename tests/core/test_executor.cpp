@@ -257,6 +257,7 @@ static void test_executor_properties(void** s) {
               greedy_short, compared, worst_greedy_gap);
   assert_true(worst_task_err < 1e-9);
   assert_true(worst_scale_gap < 1e-6);
+  assert_true(compared > g_cases / 20);  // the oracle's maximality check was exercised
   assert_true(scaled > g_cases / 20 && full > g_cases / 20);  // both branches exercised
 }
 

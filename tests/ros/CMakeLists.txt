@@ -1,9 +1,13 @@
 # SPDX-License-Identifier: MIT
 # ROS 1 tests (docs/ros.md): a real roscore on a free port of 127.0.0.1, predikcs_node, the arm
 # simulator, rospy / rostopic / rosbag / roslaunch clients. Debian's ROS Python modules import
-# only under /usr/bin/python3. Skipped only when tools/ros found no ROS at configure time, which
-# make test rules out (it installs `tools/deps.sh ros` first).
+# only under /usr/bin/python3. Without ROS at configure time (which make test rules out: it
+# installs `tools/deps.sh ros` first) they cannot be built, and one test that fails says so: a
+# tree without them must not pass as if they had run.
 if(NOT PKS_HAVE_ROS)
+  add_test(NAME ros_unavailable
+           COMMAND sh -c "echo 'ROS 1 (roscpp and the message packages) was not found when this tree was configured, so the ROS tests were not built: tools/deps.sh ros, then configure again' >&2; exit 1")
+  set_tests_properties(ros_unavailable PROPERTIES LABELS "ros")
   return()
 endif()
 set(_d ${CMAKE_CURRENT_SOURCE_DIR})

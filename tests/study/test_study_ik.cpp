@@ -24,7 +24,7 @@ void test_paper_poses_reachable(void** state) {
   for (const char* f : files) {
     const pks_study::Scenario sc = pks_study::load_scenario(kScenarios + f);
     const auto reach = pks_study::check_scenario_reachable(sc, true);
-    assert_int_equal(reach.size(), f == files[0] ? 9 : 9);
+    assert_int_equal(reach.size(), 9);  // nine poses in each (the cube variants move two)
     const pks::RobotModel& robot = pks::robots::fetch_gripper::kModel;
     for (const auto& r : reach) {
       std::printf("%s %-12s IK error %.1e (%d starts)\n", f, r.name.c_str(), r.error, r.starts);
