@@ -70,6 +70,8 @@ endif()
 set(PKS_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs as a CTest test (make fuzz FUZZ_SECONDS=N)")
 set(PKS_FUZZ_RUNS 0 CACHE STRING
     "Executions after which each fuzzer stops before its seconds are up (0: none; make fuzz FUZZ_RUNS=N)")
+set(PKS_FUZZ_SEED 1 CACHE STRING
+    "libFuzzer's -seed for every fuzzer run (fixed: the same sequence of inputs on every run)")
 if(PKS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link
                       -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/cmake/fuzz-coverage-ignore.txt)

@@ -24,6 +24,7 @@ function(pks_add_fuzzer)
   add_test(NAME ${F_NAME}
            COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${F_NAME}> -DSEED_CORPUS=${F_CORPUS}
                    -DWORK=${_work} -DSECONDS=${F_SECONDS} -DRUNS=${PKS_FUZZ_RUNS}
+                   -DRNG_SEED=${PKS_FUZZ_SEED}
                    -P ${CMAKE_SOURCE_DIR}/cmake/RunFuzzer.cmake)
   math(EXPR _timeout "${F_SECONDS} + 120")
   set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT ${_timeout})
