@@ -52,11 +52,9 @@ set(_runs)
 if(RUNS GREATER 0)  # a campaign of a number of executions, SECONDS its upper bound
   set(_runs -runs=${RUNS})
 endif()
-# A fixed seed (PKS_FUZZ_SEED), so that a run can be repeated: the same binary, corpus and seed
-# give the same inputs in the same order (how many of them fit in SECONDS depends on the machine).
-if(NOT DEFINED RNG_SEED OR RNG_SEED STREQUAL "")
-  set(RNG_SEED 1)
-endif()
+# RNG_SEED (PKS_FUZZ_SEED) is fixed, so that a run can be repeated: the same binary, corpus and
+# seed give the same inputs in the same order (how many of them fit in SECONDS depends on the
+# machine).
 execute_process(COMMAND ${_prefix} ${FUZZER} -seed=${RNG_SEED} -max_total_time=${SECONDS} ${_runs}
                         -print_final_stats=1
                         -artifact_prefix=${WORK}/ ${WORK}

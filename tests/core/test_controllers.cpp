@@ -89,7 +89,7 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
   set_test_goals(c.get());
   Gen g(seed);
   double worst_leak = 0.0;
-  long clean = 0, with_target = 0;
+  long measured = 0, with_target = 0;
   double now = 0.0;
   Vec q = g.q_within_limits();
   Vec prev = Vec::Zero();
@@ -114,17 +114,17 @@ static void property_run(Preset preset, long cycles, std::uint64_t seed) {
     const double leak = check_output(*c, in, out, prev, zmax);
     prev = out.qdot;
     if (out.flags & (kFlagStale | kFlagZeroTwist)) zmax = 0.0;
-    if (leak >= 0.0) ++clean;  // the leak was measured on this output
+    if (leak >= 0.0) ++measured;  // the leak was measured on this output
     worst_leak = leak > worst_leak ? leak : worst_leak;
     if (in.twist.squaredNorm() == 0.0 && !(out.flags & kFlagStale))
       assert_true(out.qdot.squaredNorm() == 0.0);  // no nullspace drift when the operator stops
     q = q + out.qdot * c->params().period_s;
   }
   std::printf("  outputs whose leak was measured %ld, with a nullspace target %ld, worst nullspace twist leak / its bound %.3g\n",
-              clean, with_target, worst_leak);
+              measured, with_target, worst_leak);
   if (preset == Preset::kPrediKCSShort || preset == Preset::kPrediKCSLong)
     assert_true(with_target > cycles / 2);
-  assert_true(clean > cycles / 10);  // the leak bound was exercised, not vacuous
+  assert_true(measured > cycles / 10);  // the leak bound was exercised, not vacuous
   assert_true(worst_leak < 1.0);  // every leak within its bound (check_output)
 }
 
