@@ -55,9 +55,42 @@ static void test_normal_accuracy(void** s) {
   assert_true(std::fabs(s1) < 0.005 && std::fabs(s2 - 1.0) < 0.005 && std::fabs(s4 - 3.0) < 0.03);
 }
 
+// RngJump leaves the state that n next_u64() calls leave, bit for bit, for every n the rollout
+// lanes use (6 steps x 1 .. 24) and a few others, from many states; and it is what the scalar
+// stream would draw next.
+static void test_jump(void** s) {
+  (void)s;
+  static pks::RngJump jump;  // 32 KiB: not on the test's stack
+  const int ns[] = {0, 1, 2, 5, 6, 17, 64, 90, 144, 1000};
+  int checked = 0;
+  for (int n : ns) {
+    jump.build(n);
+    assert_int_equal(jump.words(), n);
+    pks::Rng seeds(1234 + n);
+    for (int t = 0; t < 200; ++t) {
+      pks::Rng a(seeds.next_u64()), b = a;
+      for (int i = 0; i < n; ++i) a.next_u64();
+      jump.apply(&b);
+      assert_true(a.same_state(b));
+      assert_true(a.next_u64() == b.next_u64());
+      ++checked;
+    }
+  }
+  for (int steps = 1; steps <= 24; ++steps) {
+    jump.build(6 * steps);
+    pks::Rng a(99 + steps), b = a;
+    for (int i = 0; i < 6 * steps; ++i) a.next_u64();
+    jump.apply(&b);
+    assert_true(a.same_state(b));
+    ++checked;
+  }
+  assert_int_equal(checked, 10 * 200 + 24);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_reproducible),
+      cmocka_unit_test(test_jump),
       cmocka_unit_test(test_normal_accuracy),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -6,8 +6,9 @@
 # and `levers`, with
 #   1. fused multiply-adds wherever g++ finds them (-ffp-contract=fast for every variant: the
 #      variants' results would differ, which a shipped build may not do);
-#   2. the rollouts' rng words nearly free (one xoshiro256** word per rollout, the others a Weyl
-#      sequence from it: what a counter-based generator per rollout would cost at best);
+#   2. the rollouts' rng words nearly free (no jump past a rollout's words, one word instead; the
+#      lanes' words a Weyl sequence from each lane's state: what a counter-based generator per
+#      rollout would cost at best);
 #   3. the normals' central branch nearly free ((u - 0.5) x 2.5 for the rational function: what
 #      a cheaper generator of normals would cost at best; the tails are kept).
 # Each is built (Release, pks-bench-core only) and run alternately RUNS times on core CORE
@@ -39,13 +40,14 @@ def edit(path, old, new):
 edit('CMakeLists.txt', 'set(PKS_FP_FLAGS -ffp-contract=off -fno-math-errno)',
      'set(PKS_FP_FLAGS -ffp-contract=fast -fno-math-errno)')
 edit('core/include/pks/rollout_lanes.hpp',
-     '    for (int k = 0; k < draws; ++k) lanes_.set_word(k, l, r.next_u64());  // bound: 6 MaxSteps\n',
-     '    const std::uint64_t w0 = r.next_u64();\n'
-     '    for (int k = 0; k < draws; ++k)  // bound: 6 MaxSteps\n'
-     '      lanes_.set_word(k, l, w0 + static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL);\n')
+     '      const lanes::UMask w = Rng::advance(s);\n',
+     '      const lanes::UMask w = (s[0] += 0x9e3779b97f4a7c15ULL);\n')
 edit('core/include/pks/rollout_lanes.hpp',
-     '      lanes::store(p, Rng::NormalCoefficients::central(u));\n',
-     '      lanes::store(p, (u - 0.5) * 2.5);\n')
+     '      jump_.apply(rng);\n',
+     '      rng->next_u64();\n')
+edit('core/include/pks/rollout_lanes.hpp',
+     '      lanes::store(normal[k], Rng::NormalCoefficients::central(u));\n',
+     '      lanes::store(normal[k], (u - 0.5) * 2.5);\n')
 EOF
 for w in base levers; do
   echo "building $w (Release, pks-bench-core) ..."

@@ -113,6 +113,20 @@ inline long plant_substeps(double duration, double substep) {
   return n < 1 ? 1 : n;
 }
 
+// The substeps of one duration: n of them (plant_substeps), each d seconds long, with a velocity
+// change of at most ad = accel * d. The same for every step of that duration, so a caller that
+// steps many times (the search's rollouts) computes them once: their division and lround
+// started every lane step's latency chain (docs/benchmarks.md).
+struct PlantSubsteps {
+  long n;
+  double d, ad;
+};
+inline PlantSubsteps plant_substeps_of(const PlantLimits& L, double duration) {
+  const long n = plant_substeps(duration, L.substep);
+  const double d = duration / static_cast<double>(n);
+  return PlantSubsteps{n, d, L.accel * d};
+}
+
 // Reference model. q, v are updated in place; qdot_cmd is the commanded velocity.
 template <int N>
 void plant_step_substeps(const PlantLimits& L, const VecN<N>& qdot_cmd, double duration,
@@ -135,21 +149,23 @@ void plant_step_substeps(const PlantLimits& L, const VecN<N>& qdot_cmd, double d
 }
 
 // Closed form of the same discrete model, O(N): plant_detail::joint_step_closed per joint (the
-// rollout lanes' LaneOps::plant too).
+// rollout lanes' LaneOps::plant too), for a duration's substeps S (plant_substeps_of).
 template <int N>
-void plant_step_closed(const PlantLimits& L, const VecN<N>& qdot_cmd, double duration,
+void plant_step_closed(const PlantLimits& L, const PlantSubsteps& S, const VecN<N>& qdot_cmd,
                        VecN<N>* q, VecN<N>* v) {
-  const long n = plant_substeps(duration, L.substep);
-  const double d = duration / static_cast<double>(n);
-  const double ad = L.accel * d;
   for (int j = 0; j < N; ++j) {  // bound: N joints
     double qj = (*q)(j), vj = (*v)(j);
     plant_detail::joint_step_closed<double>(qdot_cmd(j), L.velocity[j], L.lower[j], L.upper[j],
-                                            L.types[j] != JointType::kContinuous, n, d, ad, &qj,
-                                            &vj);
+                                            L.types[j] != JointType::kContinuous, S.n, S.d,
+                                            S.ad, &qj, &vj);
     (*q)(j) = qj;
     (*v)(j) = vj;
   }
+}
+template <int N>
+void plant_step_closed(const PlantLimits& L, const VecN<N>& qdot_cmd, double duration,
+                       VecN<N>* q, VecN<N>* v) {
+  plant_step_closed<N>(L, plant_substeps_of(L, duration), qdot_cmd, q, v);
 }
 
 }  // namespace pks

@@ -114,7 +114,9 @@ class PrediKCS {
     p_ = p;
     chain_ = chain;
     sz_ = sizes_for(p);
+    batch_.init(6 * sz_.steps);
     plant_ = chain->plant_limits(p.accel_limit, p.plant_substep_s);
+    plant_sub_ = plant_substeps_of(plant_, p.dt);
     cells_.init(*chain);
     for (int j = 0; j < N; ++j) {  // bound: N joints
       const double range = chain->bounded(j) ? chain->upper()[j] - chain->lower()[j] : kTwoPi;
@@ -270,7 +272,7 @@ class PrediKCS {
                   ChainEval<N>* next) const {
     const Vec z = pull(target, *q);  // eq. 9
     const Vec qdot = law(cur, u, z, *q, *v);
-    plant_step_closed<N>(plant_, qdot, p_.dt, q, v);
+    plant_step_closed<N>(plant_, plant_sub_, qdot, q, v);
     evaluate(*q, next);
   }
 
@@ -890,6 +892,7 @@ class PrediKCS {
   const OpModel* op_ = nullptr;
   Sizes sz_ = {0, 0, 0};
   PlantLimits plant_ = {};
+  PlantSubsteps plant_sub_ = {1, 0.0, 0.0};  // the substeps of one rollout step (p_.dt)
   double sigma_[N] = {};
   double discount_[Profile::kMaxSteps] = {};
 

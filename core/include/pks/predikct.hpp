@@ -295,7 +295,7 @@ class PrediKCT {
       for (int k = 0; k < 6; ++k) u[k] = lanes::load(L.u[k]);  // bound: 6
       for (int j = 0; j < N; ++j) z[j] = lanes::load(L.z[j]);  // bound: N joints
       ldl6_solve_with_nullspace<N, V>(&Jg[0][0], &Lg[0][0], &ig[0][0], u, z, qdot);
-      Ops::plant(plant_, layer_dt_, qdot, L.q, L.v, L.q, L.v);
+      Ops::plant(plant_, plant_substeps_of(plant_, layer_dt_), qdot, L.q, L.v, L.q, L.v);
       chain_->model()->fk_jacobian_lanes(&L.q[0][0], &L.pos[0][0], &L.R[0][0], &L.J[0][0]);
       V Lf[6][6], d[6], inv_d[6];
       lanes::Mask ok;

@@ -26,16 +26,27 @@ class Rng {
     return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3];
   }
 
-  std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
+  std::uint64_t next_u64() { return advance(s_); }
+
+  // xoshiro256**'s step for U a 64-bit word or a vector of them (one generator per lane: the
+  // rollout lanes draw their words side by side, pks/rollout_lanes.hpp): the output of state
+  // s, and s advanced. The one definition of the generator.
+  template <class U>
+  [[gnu::always_inline]] static U advance(U* s) {
+    const U result = rotl(s[1] * 5, 7) * 9;
+    const U t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
     return result;
+  }
+  // The state's four words (for RngJump and for generators in lanes).
+  std::uint64_t word(int i) const { return s_[i]; }
+  void set_words(const std::uint64_t* w) {
+    for (int i = 0; i < 4; ++i) s_[i] = w[i];  // bound: 4 words
   }
 
   // Uniform in [0, 1), 53 random bits.
@@ -105,7 +116,8 @@ class Rng {
   }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  template <class U>
+  [[gnu::always_inline]] static U rotl(U x, int k) { return (x << k) | (x >> (64 - k)); }
   static std::uint64_t splitmix64(std::uint64_t* x) {
     std::uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -113,6 +125,59 @@ class Rng {
     return z ^ (z >> 31);
   }
   std::uint64_t s_[4] = {0, 0, 0, 0};
+};
+
+// An Rng advanced by a fixed number of words n at once: xoshiro256**'s step is linear over
+// GF(2) on its 256 state bits, so n steps are one 256 x 256 bit matrix, applied here as 64
+// lookups of 4 state bits each (a 32 KiB table; a lookup is the XOR of the matrix's columns
+// for those bits). The result is the state n next_u64() calls would leave, bit for bit
+// (tests/core/test_rng.cpp). The rollout lanes use it to find each lane's start without drawing
+// the lanes before it one word at a time. Cost: build() n x 256 steps; apply() 64 lookups.
+class RngJump {
+ public:
+  void build(int n) {
+    n_ = n;
+    for (int p = 0; p < 64; ++p) {  // bound: 64 nibbles
+      for (int w = 0; w < 4; ++w) t_[p][0][w] = 0;  // bound: 4 words
+      for (int b = 0; b < 4; ++b) {  // bound: 4 bits: the columns of the nibble's bits
+        std::uint64_t s[4] = {0, 0, 0, 0};
+        const int bit = 4 * p + b;
+        s[bit / 64] = std::uint64_t{1} << (bit % 64);
+        for (int i = 0; i < n; ++i) Rng::advance(s);  // bound: n words
+        for (int w = 0; w < 4; ++w) t_[p][1 << b][w] = s[w];  // bound: 4 words
+      }
+      for (int v = 3; v < 16; ++v) {  // bound: 16 values: v's lowest bit's column and the rest's
+        const int low = v & -v;
+        if (low == v) continue;
+        for (int w = 0; w < 4; ++w) t_[p][v][w] = t_[p][low][w] ^ t_[p][v ^ low][w];  // bound: 4
+      }
+    }
+  }
+  int words() const { return n_; }
+  void apply(Rng* r) const {
+    // The XORs in four independent sums (one per state word read), so that they overlap; a
+    // sum is the four words of a state, one vector where the target has one.
+    S acc[4];
+    for (int w = 0; w < 4; ++w) {  // bound: 4 words
+      std::uint64_t x = r->word(w);
+      S a = {0, 0, 0, 0};
+      for (int q = 0; q < 16; ++q, x >>= 4) {  // bound: 16 nibbles of a word
+        S c;
+        __builtin_memcpy(&c, t_[16 * w + q][x & 15], sizeof c);
+        a ^= c;
+      }
+      acc[w] = a;
+    }
+    const S out = (acc[0] ^ acc[1]) ^ (acc[2] ^ acc[3]);
+    std::uint64_t o[4];
+    __builtin_memcpy(o, &out, sizeof o);
+    r->set_words(o);
+  }
+
+ private:
+  typedef std::uint64_t S __attribute__((vector_size(32)));  // a state's four words
+  int n_ = -1;
+  alignas(32) std::uint64_t t_[64][16][4] = {};
 };
 
 }  // namespace pks

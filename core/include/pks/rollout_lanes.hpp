@@ -64,16 +64,16 @@ struct LaneOps {
   }
 
   // plant_step_closed on every lane (the one definition, plant_detail::joint_step_closed): from
-  // (q, v) into (q_out, v_out), which may be the same arrays.
-  static void plant(const PlantLimits& P, double dt, const V* qdot, const double (*q)[W],
-                    const double (*v)[W], double (*q_out)[W], double (*v_out)[W]) {
-    const long n = plant_substeps(dt, P.substep);
-    const double d = dt / static_cast<double>(n);
-    const double ad = P.accel * d;
+  // (q, v) into (q_out, v_out), which may be the same arrays, for the substeps S of one step
+  // (plant_substeps_of).
+  static void plant(const PlantLimits& P, const PlantSubsteps& S, const V* qdot,
+                    const double (*q)[W], const double (*v)[W], double (*q_out)[W],
+                    double (*v_out)[W]) {
     for (int j = 0; j < N; ++j) {  // bound: N joints
       V qj = lanes::load(q[j]), vj = lanes::load(v[j]);
       plant_detail::joint_step_closed<V>(qdot[j], P.velocity[j], P.lower[j], P.upper[j],
-                                         P.types[j] != JointType::kContinuous, n, d, ad, &qj, &vj);
+                                         P.types[j] != JointType::kContinuous, S.n, S.d, S.ad,
+                                         &qj, &vj);
       lanes::store(q_out[j], qj);
       lanes::store(v_out[j], vj);
     }
@@ -81,13 +81,13 @@ struct LaneOps {
 
   // Rng::normal_from_bits of kLanes raw rng words side by side, both branches as selects (the
   // tails, 4.85% of draws, only where a lane has one). The one lane form of the normals, for
-  // normals() and the rollout lanes' words (RolloutLanes::words_to_normals).
+  // normals() and the rollout lanes' words (RolloutLanes::normals_from_rng).
   static V normal_of(Mask b) {
     const V u = uniform_of(b);
     const V x = Rng::NormalCoefficients::central(u);
     return lanes::bits(tail_of(u)) != 0u ? with_tail(u, x) : x;
   }
-  // Its pieces (words_to_normals defers the tails): Rng::uniform_open of the words (the top 53
+  // Its pieces (normals_from_rng defers the tails): Rng::uniform_open of the words (the top 53
   // bits, + 0.5, times 2^-53), the lanes in a tail, and x with those lanes' tail formula.
   static V uniform_of(Mask b) {
     const V u0 = (lanes::top53(b) + 0.5) * 0x1.0p-53;
@@ -157,8 +157,7 @@ class RolloutLanes {
   using Setup = LaneSetup<N>;
 
   // Inputs: normal[6 s + i][l] is the i-th normal draw of step s of lane l, in the order
-  // sample_command draws them. It first holds the raw rng words (set_word), which
-  // words_to_normals turns into the normals in place, kLanes lanes' draws side by side. (One
+  // sample_command draws them (normals_from_rng), kLanes lanes' draws side by side. (One
   // row per draw, so that every access stays inside its row: pointer arithmetic across the
   // rows of a [MaxSteps][6][W] array is undefined, and g++ 12 warned of it in a variant.)
   alignas(lanes::kAlign) double normal[MaxSteps * 6][W];
@@ -168,29 +167,22 @@ class RolloutLanes {
   alignas(lanes::kAlign) double q_hist[MaxSteps + 1][N][W];
   alignas(lanes::kAlign) double v_hist[MaxSteps + 1][N][W];
 
-  // Lane l's k-th rng word (k = 6 s + i: normal[k][l]'s draw), its bits kept as they are.
-  void set_word(int k, int l, std::uint64_t w) { __builtin_memcpy(&normal[k][l], &w, sizeof w); }
-  // Lane l's words 0 .. count-1 copied from lane 0's (an idle lane).
-  void copy_words(int l, int count) {
-    for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
-      __builtin_memcpy(&normal[k][l], &normal[k][0], sizeof(double));
-    }
-  }
-  // The words 0 .. count-1 of every lane into their normals (Rng::normal_from_bits of each
-  // word, the values of the scalar search's draws), one vector of lanes at a time: LaneOps::
-  // normal_of's pieces, the same operations. Cost: count normal_of. (Not inlined: its time is
-  // its own in make profile.)
-  [[gnu::noinline]] void words_to_normals(int count) {
+  // The normal draws 0 .. count-1 of every lane (Rng::normal_from_bits of each rng word, the
+  // values of the scalar search's draws), lane l's words drawn from the generator state
+  // st[0 .. 3][l]: Rng::advance in lanes, one vector of words per draw, each turned at once into
+  // its normals by LaneOps::normal_of's pieces, the same operations. Cost: count generator steps
+  // and normal_of in lanes. (Not inlined: its time is its own in make profile.)
+  [[gnu::noinline]] void normals_from_rng(const std::uint64_t (&st)[4][W], int count) {
+    lanes::UMask s[4];
+    for (int i = 0; i < 4; ++i) __builtin_memcpy(&s[i], st[i], sizeof s[i]);  // bound: 4 words
     // First every vector's central values, listing the vectors with a tail lane (and their u)
     // without a branch: a third of them have one at 8 lanes, unpredictably, and the branch's
     // misses cost more than the list (docs/benchmarks.md). Then the tails of the listed ones.
     int n = 0;
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
-      double* p = normal[k];
-      Mask b;
-      __builtin_memcpy(&b, p, sizeof b);
-      const V u = Ops::uniform_of(b);
-      lanes::store(p, Rng::NormalCoefficients::central(u));
+      const lanes::UMask w = Rng::advance(s);
+      const V u = Ops::uniform_of(reinterpret_cast<Mask>(w));
+      lanes::store(normal[k], Rng::NormalCoefficients::central(u));
       lanes::store(tail_u_[n], u);
       tail_k_[n] = k;
       n += lanes::bits(Ops::tail_of(u)) != 0u ? 1 : 0;
@@ -205,6 +197,7 @@ class RolloutLanes {
   // step). Cost: one factorization in lanes.
   void begin(const Setup& S) {
     S_ = S;
+    sub_ = plant_substeps_of(S.plant, S.dt);
     for (int j = 0; j < N; ++j) {  // bound: N joints
       for (int l = 0; l < W; ++l) {  // bound: kLanes
         q_hist[0][j][l] = S.q0[j];
@@ -235,7 +228,7 @@ class RolloutLanes {
     V cp[3], cR[9];
     for (int i = 0; i < 3; ++i) cp[i] = lanes::load(pos_[i]);  // bound: 3
     for (int i = 0; i < 9; ++i) cR[i] = lanes::load(R_[i]);    // bound: 9
-    Ops::plant(S.plant, S.dt, qdot, q_hist[s], v_hist[s], q_hist[s + 1], v_hist[s + 1]);
+    Ops::plant(S.plant, sub_, qdot, q_hist[s], v_hist[s], q_hist[s + 1], v_hist[s + 1]);
     evaluate(S, q_hist[s + 1]);
     lanes::store(reward_out[s], reward(S, cp, cR, u, q_hist[s + 1]));
   }
@@ -335,10 +328,11 @@ class RolloutLanes {
   alignas(lanes::kAlign) double target_[N][W];  // each lane's arm target
   alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
   alignas(lanes::kAlign) double gR_[9][W];
-  // words_to_normals' list of the vectors with a tail lane: their u and their draw index.
+  // normals_from_rng's list of the vectors with a tail lane: their u and their draw index.
   alignas(lanes::kAlign) double tail_u_[6 * MaxSteps][W];
   int tail_k_[6 * MaxSteps];
   Setup S_;
+  PlantSubsteps sub_ = {1, 0.0, 0.0};  // S_'s plant substeps (begin)
 };
 
 // The rollout engine's lane side, as PrediKCS's search uses it: a batch of up to kLanes
@@ -378,22 +372,29 @@ class RolloutBatch {
   int steps_done() const { return steps_done_; }
   const Rng& start_rng(int l) const { return start_[l]; }
 
+  // For rollouts of `draws` normal draws each (6 L; PrediKCS::init). Cost: 256 x draws rng steps.
+  void init(int draws) { jump_.build(draws); }
   // Starting rollouts [r0, r1): lane l's rng at its rollout's start, then its 6 L normal draws
   // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
   void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
-  // (The words are kept; begin() turns them into normals for all lanes at once.)
-  // The generator is copied in and out: a store into the lanes' words could alias *rng, and
-  // g++ would keep its state in memory through the loop (6% of the AVX-512 search, make profile).
+  // Lane l's draws are the next `draws` words of *rng: its generator's state is kept (begin()
+  // draws every lane's words side by side) and *rng is advanced past them with one jump (or,
+  // for another count than init's, one word at a time: the same state). Cost: one RngJump.
   void draw_normals(int l, Rng* rng, int draws) {
-    Rng r = *rng;
-    for (int k = 0; k < draws; ++k) lanes_.set_word(k, l, r.next_u64());  // bound: 6 MaxSteps
-    *rng = r;
+    for (int w = 0; w < 4; ++w) lane_rng_[w][l] = rng->word(w);  // bound: 4 words
+    if (draws == jump_.words()) {
+      jump_.apply(rng);
+    } else {
+      for (int k = 0; k < draws; ++k) rng->next_u64();  // bound: 6 MaxSteps
+    }
   }
-  void idle_lane(int l, int steps) { lanes_.copy_words(l, 6 * steps); }
-  // Then the lanes start at S (S.chain valid until the last step). Cost: 6 L normals
-  // and one factorization in lanes.
+  void idle_lane(int l, int) {
+    for (int w = 0; w < 4; ++w) lane_rng_[w][l] = lane_rng_[w][0];  // bound: 4 words
+  }
+  // Then the lanes start at S (S.chain valid until the last step). Cost: 6 L draws and normals
+  // in lanes, and one factorization in lanes.
   void begin(const Setup& S, int r0, int r1) {
-    lanes_.words_to_normals(6 * S.steps);
+    lanes_.normals_from_rng(lane_rng_, 6 * S.steps);
     lanes_.begin(S);
     active_ = true;
     r0_ = r0;
@@ -484,6 +485,8 @@ class RolloutBatch {
   int lane0_ = 0;        // the lane of rollout r0
   int steps_done_ = 0;   // lockstep steps computed (during rollout r0: its step count)
   Rng start_[lanes::kLanes];
+  std::uint64_t lane_rng_[4][W] = {};  // each lane's generator after its goal's draw
+  RngJump jump_;                        // the rng past one rollout's normal draws
   Ahead ahead_;
   RolloutLanes<N, MaxSteps> lanes_;
 };
@@ -505,6 +508,7 @@ class RolloutBatch<N, MaxSteps, false> {
   int last() const { return 0; }
   int steps_done() const { return 0; }
   Rng start_rng(int) const { return Rng(); }
+  void init(int) {}
   void begin_lane(int, const Rng&) {}
   void draw_normals(int, Rng*, int) {}
   void idle_lane(int, int) {}
