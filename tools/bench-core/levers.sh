@@ -43,8 +43,8 @@ edit('core/include/pks/rollout_lanes.hpp',
      '      const lanes::UMask w = Rng::advance(s);\n',
      '      const lanes::UMask w = (s[0] += 0x9e3779b97f4a7c15ULL);\n')
 edit('core/include/pks/rollout_lanes.hpp',
-     '      jump_.apply(rng);\n',
-     '      rng->next_u64();\n')
+     '    jump_.apply(rng);\n',
+     '    rng->next_u64();\n')
 edit('core/include/pks/rollout_lanes.hpp',
      '      lanes::store(normal[k], Rng::NormalCoefficients::central(u));\n',
      '      lanes::store(normal[k], (u - 0.5) * 2.5);\n')

@@ -793,7 +793,7 @@ class PrediKCS {
       // An idle lane repeats lane 0 (its results are not used).
       S.goal[l] = S.goal[0];
       S.target[l] = S.target[0];
-      batch_.idle_lane(l, sz_.steps);
+      batch_.idle_lane(l);
     }
     batch_.begin(S, r0, r1);
     if (ahead > 0) batch_.plan_ahead(r1 - r0, ahead, cycle_, next.data(), at, r, goal, p_gen);
@@ -808,7 +808,7 @@ class PrediKCS {
     *p_gen = op_->goal_probability(*goal);
     S->goal[l] = &op_->goal(*goal);
     S->target[l] = target.data();
-    batch_.draw_normals(l, rng, 6 * sz_.steps);
+    batch_.draw_normals(l, rng);
   }
   // Whether the first rollouts of the arm in progress were computed ahead (start_lanes): then
   // the batch holds them, all steps done, and the rng is past their draws, as after start_lanes.

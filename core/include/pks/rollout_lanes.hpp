@@ -372,23 +372,20 @@ class RolloutBatch {
   int steps_done() const { return steps_done_; }
   const Rng& start_rng(int l) const { return start_[l]; }
 
-  // For rollouts of `draws` normal draws each (6 L; PrediKCS::init). Cost: 256 x draws rng steps.
+  // For rollouts of `draws` normal draws each (6 L, the Setup's steps; PrediKCS::init). Cost:
+  // 256 x draws rng steps.
   void init(int draws) { jump_.build(draws); }
   // Starting rollouts [r0, r1): lane l's rng at its rollout's start, then its 6 L normal draws
   // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
   void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
-  // Lane l's draws are the next `draws` words of *rng: its generator's state is kept (begin()
-  // draws every lane's words side by side) and *rng is advanced past them with one jump (or,
-  // for another count than init's, one word at a time: the same state). Cost: one RngJump.
-  void draw_normals(int l, Rng* rng, int draws) {
+  // Lane l's draws are the next init() draws words of *rng: its generator's state is kept
+  // (begin() draws every lane's words side by side) and *rng is advanced past them with one
+  // jump. Cost: one RngJump.
+  void draw_normals(int l, Rng* rng) {
     for (int w = 0; w < 4; ++w) lane_rng_[w][l] = rng->word(w);  // bound: 4 words
-    if (draws == jump_.words()) {
-      jump_.apply(rng);
-    } else {
-      for (int k = 0; k < draws; ++k) rng->next_u64();  // bound: 6 MaxSteps
-    }
+    jump_.apply(rng);
   }
-  void idle_lane(int l, int) {
+  void idle_lane(int l) {
     for (int w = 0; w < 4; ++w) lane_rng_[w][l] = lane_rng_[w][0];  // bound: 4 words
   }
   // Then the lanes start at S (S.chain valid until the last step). Cost: 6 L draws and normals
@@ -510,8 +507,8 @@ class RolloutBatch<N, MaxSteps, false> {
   Rng start_rng(int) const { return Rng(); }
   void init(int) {}
   void begin_lane(int, const Rng&) {}
-  void draw_normals(int, Rng*, int) {}
-  void idle_lane(int, int) {}
+  void draw_normals(int, Rng*) {}
+  void idle_lane(int) {}
   void begin(const Setup&, int, int) {}
   bool step(int) { return true; }
   void out(int, int, int, double*, float (*)[N]) const {}
