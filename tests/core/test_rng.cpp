@@ -65,7 +65,6 @@ static void test_jump(void** s) {
   int checked = 0;
   for (int n : ns) {
     jump.build(n);
-    assert_int_equal(jump.words(), n);
     pks::Rng seeds(1234 + n);
     for (int t = 0; t < 200; ++t) {
       pks::Rng a(seeds.next_u64()), b = a;

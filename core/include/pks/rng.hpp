@@ -136,7 +136,6 @@ class Rng {
 class RngJump {
  public:
   void build(int n) {
-    n_ = n;
     for (int p = 0; p < 64; ++p) {  // bound: 64 nibbles
       for (int w = 0; w < 4; ++w) t_[p][0][w] = 0;  // bound: 4 words
       for (int b = 0; b < 4; ++b) {  // bound: 4 bits: the columns of the nibble's bits
@@ -153,7 +152,6 @@ class RngJump {
       }
     }
   }
-  int words() const { return n_; }
   void apply(Rng* r) const {
     // The XORs in four independent sums (one per state word read), so that they overlap; a
     // sum is the four words of a state, one vector where the target has one.
@@ -176,7 +174,6 @@ class RngJump {
 
  private:
   typedef std::uint64_t S __attribute__((vector_size(32)));  // a state's four words
-  int n_ = -1;
   alignas(32) std::uint64_t t_[64][16][4] = {};
 };
 
