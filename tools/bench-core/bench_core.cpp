@@ -258,6 +258,42 @@ bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
   return true;
 }
 
+// The window's re-scoring at a new cycle (pks/predikcs.hpp, score_arm: every stored arm's
+// rollouts aligned to the new state, weighted and averaged), through the C ABI with a forced
+// variant: the window filled by a search of 400,000 units (1,024 arms, the desktop profile's
+// capacity), then 200 cycles 2 ms apart (a 500 Hz loop), each followed by a pks_search of the
+// re-scoring's units (one per alive arm, one for the previous best: the slots of arms dropped
+// earlier take a unit too, so a few re-scorings may be left for the next search). Median thread CPU time per re-scored
+// arm (ns) and the arms re-scored per cycle; false when this CPU or library lacks the variant.
+// At 500 Hz with 1 ms budgets this work comes first in every call (pks-bench-deadline).
+// cold: before each cycle, 64 MiB are written (more than the last-level cache of the CPUs we
+// build for), so that the window (~3 KB per arm, ~3 MB) comes from memory, as in a loop that
+// sleeps between its calls while other processes run.
+bool capi_rescore(pks_cpu_variant_t v, bool cold, double* ns_per_arm, double* arms_per_cycle) {
+  if (!pks_cpu_variant_supported(v)) return false;
+  CapiSearch s;
+  capi_search_start(v, PKS_PRESET_PREDIKCS_LONG, &s);
+  std::uint64_t a = 0, st = 0;
+  (void)s.search(400000, &a, &st);
+  std::vector<double> per_arm, arms;
+  std::vector<unsigned char> evict(cold ? 64u << 20 : 0u);
+  for (int rep = 0; rep < 200; ++rep) {
+    if (cold) std::fill(evict.begin(), evict.end(), static_cast<unsigned char>(rep));
+    s.cycle(0.1 + 0.002 * (rep + 1));
+    pks_diagnostics_t d0, d1;
+    pks_get_diagnostics(s.c, &d0);
+    const std::int64_t ns = s.search(d0.arms_alive + 1, &a, &st);
+    pks_get_diagnostics(s.c, &d1);
+    const double n = static_cast<double>(d1.reevaluations - d0.reevaluations);
+    if (n > 0.0) per_arm.push_back(static_cast<double>(ns) / n);
+    arms.push_back(n);
+  }
+  if (per_arm.empty()) return false;
+  *ns_per_arm = percentile(per_arm, 0.5);
+  *arms_per_cycle = percentile(arms, 0.5);
+  return true;
+}
+
 // Cycles of this core per ns: a chain of dependent integer additions (one cycle each on every
 // x86-64 and AArch64 core we know of), timed in thread CPU time; 0 where not written for the
 // architecture.
@@ -376,9 +412,23 @@ int main(int argc, char** argv) {
   // --count VARIANT [UNITS]: count_mode() (instructions and cycles per arm); writes nothing.
   const bool profile = argc == 4 && std::string(argv[2]) == "--profile";
   const bool count = (argc == 4 || argc == 5) && std::string(argv[2]) == "--count";
+  // --rescore: capi_rescore() for each variant this CPU has, for comparing two builds; writes
+  // nothing.
+  const bool rescore = argc == 3 && std::string(argv[2]) == "--rescore";
+  if (rescore) {
+    for (int k = PKS_CPU_BASELINE; k < PKS_CPU_VARIANT_COUNT; ++k) {
+      for (int cold = 0; cold < 2; ++cold) {
+        double ns = 0.0, n = 0.0;
+        if (!capi_rescore(k, cold != 0, &ns, &n)) continue;
+        std::printf("PrediKCS window re-scoring, %s variant, caches %s: %.0f ns per arm, %.0f arms "
+                    "per cycle\n", pks_cpu_variant_name(k), cold ? "cold" : "warm", ns, n);
+      }
+    }
+    return 0;
+  }
   if (argc != 2 && !search_only && !profile && !count) {
     std::fprintf(stderr,
-                 "usage: pks-bench-core OUTDIR [--search-only | --profile VARIANT | --count VARIANT [UNITS]]\n"
+                 "usage: pks-bench-core OUTDIR [--search-only | --rescore | --profile VARIANT | --count VARIANT [UNITS]]\n"
                  "  VARIANT: baseline, avx2 or avx512\n");
     return 2;
   }
@@ -506,6 +556,15 @@ int main(int argc, char** argv) {
       }
     }
     if (search_only) return 0;
+    for (int cold = 0; cold < 2; ++cold) {  // the window's re-scoring, the chosen variant
+      double ns = 0.0, n = 0.0;
+      if (!capi_rescore(chosen, cold != 0, &ns, &n)) continue;
+      j.add(cold ? "predikcs_rescore_cold_ns_per_arm" : "predikcs_rescore_ns_per_arm", ns);
+      if (!cold) j.add("predikcs_rescore_arms_per_cycle", n);
+      std::printf("PrediKCS window re-scoring (%s, caches %s): %.0f ns per arm, %.0f arms per "
+                  "cycle (median of 200 cycles 2 ms apart)\n", pks_cpu_variant_name(chosen),
+                  cold ? "cold" : "warm", ns, n);
+    }
     {  // the core linked directly (tools and tests do): the baseline instructions, lanes on
       double ac = 0.0, sc = 0.0;
       SearchStats st;

@@ -401,6 +401,8 @@ class PrediKCS {
       if (slot == best_slot_) slot = -1;
     }
     ++reeval_cursor_;
+    // The arm this loop scores two units from now, fetched while this one is scored.
+    if (reeval_cursor_ + 1 <= count_) prefetch_arm(slot_at(reeval_cursor_));
     if (slot < 0) return;
     Arm& a = arms_[slot];
     if (!a.alive || (work_.active && slot == work_.slot) || a.eval_cycle == cycle_) return;
@@ -408,6 +410,23 @@ class PrediKCS {
     ++stats_.reevaluations;
   }
 
+  // Asks the caches for the part of arm `slot` that score_arm reads: its header and its first k
+  // rollouts (their rewards and stored states), ~3 KB at k = 7, contiguous. A cycle's re-scoring
+  // reads every arm of the window once (~3 MB on the desktop profile) in an order the hardware
+  // prefetchers do not follow across pages; after a sleep between calls the window is out of
+  // the caches and score_arm waited on memory: with cold caches the window's re-scoring took
+  // 425 -> 203 ns per arm with this alone (pks-bench-core --rescore, docs/benchmarks.md).
+  // Only where the window is larger than a cache: none on the Cortex-M7 profile (its 24 arms
+  // sit in SRAM). A hint: no result depends on it. O(k) prefetches.
+  void prefetch_arm(int slot) const {
+    if constexpr (sizeof(Arm) * Profile::kMaxArms > (1u << 20)) {
+      const char* p = reinterpret_cast<const char*>(&arms_[slot]);
+      const char* end = reinterpret_cast<const char*>(arms_[slot].r + p_.k);
+      for (; p < end; p += 64) __builtin_prefetch(p);  // bound: sizeof(Arm) / 64 lines
+    } else {
+      (void)slot;
+    }
+  }
   // Aligns every rollout of the arm to the current state (eq. 13, the discard rule), weights
   // it by importance sampling (eq. 21) and averages. An arm with no surviving rollout is dropped.
   // Cost: k * (3 distance checks + H + 1 terms).
@@ -415,30 +434,41 @@ class PrediKCS {
     Arm& a = arms_[slot];
     const double age = now_ - a.t_gen;
     const int a0 = static_cast<int>(std::lround(age / p_.dt));
+    // The candidate shifts, the same for every rollout. Both ends checked: the state must be
+    // stored, and the H+1 rewards from it must exist (the original read one element past the
+    // end here).
+    int cand[3];
+    int nc = 0;
+    const int shift[3] = {a0, a0 - 1, a0 + 1};
+    for (int c = 0; c < 3; ++c) {  // bound: 3 candidate shifts
+      const int i = shift[c];
+      if (i >= 0 && i < sz_.align_states && i + sz_.horizon_steps < sz_.steps) cand[nc++] = i;
+    }
+    double qn[N];
+    for (int j = 0; j < N; ++j) qn[j] = q_now_(j);  // bound: N joints
+    const JointType* types = chain_->types();
+    const double thr2 = p_.align_threshold * p_.align_threshold;
     double sum = 0.0, sum2 = 0.0;
     int n = 0;
-    for (int r = 0; r < a.n_rollouts; ++r) {  // bound: kMaxRollouts
+    for (int r = 0; r < (nc > 0 ? a.n_rollouts : 0); ++r) {  // bound: kMaxRollouts
       const Rollout& ro = a.r[r];
+      // The closest candidate, the first of equals: selects, not branches, since which one is
+      // closest is data (with the bounds checked once per arm: the warm re-scoring 178 -> 140 ns
+      // per arm, docs/benchmarks.md, "The window's re-scoring").
       int best_i = -1;
       double best_d = HUGE_VAL;
-      const int cand[3] = {a0, a0 - 1, a0 + 1};
-      for (int c = 0; c < 3; ++c) {  // bound: 3 candidate shifts
-        const int i = cand[c];
-        // Both ends checked: the state must be stored, and the H+1 rewards from it must exist
-        // (the original read one element past the end here).
-        if (i < 0 || i >= sz_.align_states || i + sz_.horizon_steps >= sz_.steps) continue;
+      for (int c = 0; c < nc; ++c) {  // bound: 3 candidate shifts
+        const float* qs = ro.q[cand[c]];
         double d2 = 0.0;
         for (int j = 0; j < N; ++j) {  // bound: N joints
-          const double d = joint_difference(static_cast<double>(ro.q[i][j]), q_now_(j),
-                                            chain_->types()[j]);
+          const double d = joint_difference(static_cast<double>(qs[j]), qn[j], types[j]);
           d2 += d * d;
         }
-        if (d2 < best_d) {
-          best_d = d2;
-          best_i = i;
-        }
+        const bool closer = d2 < best_d;
+        best_i = closer ? cand[c] : best_i;
+        best_d = closer ? d2 : best_d;
       }
-      if (best_i < 0 || !(best_d <= p_.align_threshold * p_.align_threshold)) continue;
+      if (best_i < 0 || !(best_d <= thr2)) continue;
       double val = 0.0;
       for (int i = 0; i <= sz_.horizon_steps; ++i)  // bound: H + 1 <= kMaxSteps
         val += discount_[i] * ro.reward[best_i + i];
