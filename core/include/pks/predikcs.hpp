@@ -410,19 +410,21 @@ class PrediKCS {
     ++stats_.reevaluations;
   }
 
-  // Asks the caches for the part of arm `slot` that score_arm reads: its header and its first k
-  // rollouts (their rewards and stored states), ~3 KB at k = 7, contiguous. A cycle's re-scoring
+  // Asks the caches for the part of arm `slot` that score_arm reads (kWrite 0) or that a new
+  // arm writes (kWrite 1): its header and its first k rollouts (their rewards and stored
+  // states), ~3 KB at k = 7, contiguous. A cycle's re-scoring
   // reads every arm of the window once (~3 MB on the desktop profile) in an order the hardware
   // prefetchers do not follow across pages; after a sleep between calls the window is out of
   // the caches and score_arm waited on memory: with cold caches the window's re-scoring took
   // 425 -> 203 ns per arm with this alone (pks-bench-core --rescore, docs/benchmarks.md).
   // Only where the window is larger than a cache: none on the Cortex-M7 profile (its 24 arms
   // sit in SRAM). A hint: no result depends on it. O(k) prefetches.
+  template <int kWrite = 0>
   void prefetch_arm(int slot) const {
     if constexpr (sizeof(Arm) * Profile::kMaxArms > (1u << 20)) {
       const char* p = reinterpret_cast<const char*>(&arms_[slot]);
       const char* end = reinterpret_cast<const char*>(arms_[slot].r + p_.k);
-      for (; p < end; p += 64) __builtin_prefetch(p);  // bound: sizeof(Arm) / 64 lines
+      for (; p < end; p += 64) __builtin_prefetch(p, kWrite);  // bound: sizeof(Arm) / 64 lines
     } else {
       (void)slot;
     }
@@ -689,6 +691,10 @@ class PrediKCS {
     const int slot = head_;
     head_ = (head_ + 1) % Profile::kMaxArms;
     ++count_;
+    // The next arm's slot (in a full window also the next arm to expire), fetched for writing
+    // while this arm's rollouts run: its header and rollouts were a miss each, in a window much
+    // larger than the caches (the AVX-512 search +2.7%, the median of 16 alternated pairs).
+    prefetch_arm<1>(head_);
     Arm& a = arms_[slot];
     set_alive(slot, false);  // not visible to the window until its rollouts are done
     a.target = target;
