@@ -262,13 +262,13 @@ bool capi_throughput(pks_cpu_variant_t v, double* arms, double* steps,
 // rollouts aligned to the new state, weighted and averaged), through the C ABI with a forced
 // variant: the window filled by a search of 400,000 units (1,024 arms, the desktop profile's
 // capacity), then 200 cycles 2 ms apart (a 500 Hz loop), each followed by a pks_search of the
-// re-scoring's units (one per alive arm, one for the previous best: the slots of arms dropped
-// earlier take a unit too, so a few re-scorings may be left for the next search). Median thread CPU time per re-scored
-// arm (ns) and the arms re-scored per cycle; false when this CPU or library lacks the variant.
-// At 500 Hz with 1 ms budgets this work comes first in every call (pks-bench-deadline).
-// cold: before each cycle, 64 MiB are written (more than the last-level cache of the CPUs we
-// build for), so that the window (~3 KB per arm, ~3 MB) comes from memory, as in a loop that
-// sleeps between its calls while other processes run.
+// re-scoring's units (one per alive arm, one for the previous best; the slots of arms dropped
+// earlier take a unit too, so a few arms may go without their re-scoring in that cycle).
+// Median thread CPU time per re-scored arm (ns) and the arms re-scored per cycle; false when
+// this CPU or library lacks the variant. At 500 Hz with 1 ms budgets this work comes first in
+// every call (pks-bench-deadline). cold: before each cycle, 64 MiB are written (more than the
+// last-level cache of the CPUs we build for), so that the window (~3 KB per arm read, ~3 MB)
+// comes from memory, as in a loop that sleeps between its calls while other processes run.
 bool capi_rescore(pks_cpu_variant_t v, bool cold, double* ns_per_arm, double* arms_per_cycle) {
   if (!pks_cpu_variant_supported(v)) return false;
   CapiSearch s;

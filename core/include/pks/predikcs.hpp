@@ -412,13 +412,13 @@ class PrediKCS {
 
   // Asks the caches for the part of arm `slot` that score_arm reads (kWrite 0) or that a new
   // arm writes (kWrite 1): its header and its first k rollouts (their rewards and stored
-  // states), ~3 KB at k = 7, contiguous. A cycle's re-scoring
-  // reads every arm of the window once (~3 MB on the desktop profile) in an order the hardware
-  // prefetchers do not follow across pages; after a sleep between calls the window is out of
-  // the caches and score_arm waited on memory: with cold caches the window's re-scoring took
-  // 425 -> 203 ns per arm with this alone (pks-bench-core --rescore, docs/benchmarks.md).
-  // Only where the window is larger than a cache: none on the Cortex-M7 profile (its 24 arms
-  // sit in SRAM). A hint: no result depends on it. O(k) prefetches.
+  // states), ~3 KB at k = 7, contiguous. A cycle's re-scoring reads every arm of the window
+  // once (~3 MB on the desktop profile), 3 KB of every 6.9 KB slot: a stream the hardware
+  // prefetchers lose at each 4 KiB page. After a sleep between calls the window is out of the
+  // caches and score_arm waited on memory: with cold caches the re-scoring took 425 -> 203 ns
+  // per arm with this alone (pks-bench-core --rescore, docs/benchmarks.md). Only where the
+  // window is larger than a cache: none on the Cortex-M7 profile (its 24 arms sit in SRAM).
+  // A hint: no result depends on it. O(k) prefetches.
   template <int kWrite = 0>
   void prefetch_arm(int slot) const {
     if constexpr (sizeof(Arm) * Profile::kMaxArms > (1u << 20)) {
@@ -452,7 +452,7 @@ class PrediKCS {
     const double thr2 = p_.align_threshold * p_.align_threshold;
     double sum = 0.0, sum2 = 0.0;
     int n = 0;
-    for (int r = 0; r < (nc > 0 ? a.n_rollouts : 0); ++r) {  // bound: kMaxRollouts
+    for (int r = 0; r < a.n_rollouts; ++r) {  // bound: kMaxRollouts
       const Rollout& ro = a.r[r];
       // The closest candidate, the first of equals: selects, not branches, since which one is
       // closest is data (with the bounds checked once per arm: the warm re-scoring 178 -> 140 ns
