@@ -378,9 +378,9 @@ class RolloutBatch {
   // Starting rollouts [r0, r1): lane l's rng at its rollout's start, then its 6 L normal draws
   // (in the scalar search's order); an idle lane (l >= r1 - r0) repeats lane 0's draws.
   void begin_lane(int l, const Rng& at_start) { start_[l] = at_start; }
-  // Lane l's draws are the next init() draws words of *rng: its generator's state is kept
-  // (begin() draws every lane's words side by side) and *rng is advanced past them with one
-  // jump. Cost: one RngJump.
+  // Lane l's draws are the next words of *rng, as many as init() was given: the lane keeps its
+  // generator's state (begin() draws every lane's words side by side) and *rng is advanced past
+  // them with one jump. Cost: one RngJump.
   void draw_normals(int l, Rng* rng) {
     for (int w = 0; w < 4; ++w) lane_rng_[w][l] = rng->word(w);  // bound: 4 words
     jump_.apply(rng);
