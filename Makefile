@@ -217,7 +217,7 @@ bench: build
 # The three changes left that alter results, at their upper bound (docs/benchmarks.md, "What
 # this says about the goal"): two worktrees of HEAD, built and alternated on core 1, ~2 min.
 bench-levers:
-	@tools/deps.sh build bench
+	@tools/deps.sh build study bench
 	tools/bench-core/levers.sh
 
 bench-original: build
@@ -231,7 +231,7 @@ PROFILE_BUILD ?= build/profile
 # The profile build: debug information, no PIE (sample addresses are the file's); an existing
 # one is re-configured (a target added since is then known).
 profile-build:
-	@tools/deps.sh build profile
+	@tools/deps.sh build study profile
 	[ -f $(PROFILE_BUILD)/CMakeCache.txt ] && cmake $(PROFILE_BUILD) >/dev/null || cmake -S . -B $(PROFILE_BUILD) -DCMAKE_BUILD_TYPE=Release \
 		-DCMAKE_C_FLAGS="-g -fno-omit-frame-pointer -fno-pie" -DCMAKE_CXX_FLAGS="-g -fno-omit-frame-pointer -fno-pie" \
 		-DCMAKE_EXE_LINKER_FLAGS=-no-pie -DCMAKE_POSITION_INDEPENDENT_CODE=OFF $(CMAKE_FLAGS)
