@@ -34,7 +34,7 @@ PARTS = [
     ("ldl6<", "LDL^T (ldl6)"),
     ("::factor(double const*", "J J^T + LDL^T glue (LaneOps::factor)"),
     ("store_factor", "J J^T + LDL^T glue (LaneOps::factor)"),
-    ("joint_step_closed", "plant (LaneOps::plant)"),
+    ("joints_step_closed", "plant (LaneOps::plant)"),
     ("plant_step_closed", "plant (LaneOps::plant)"),
     ("::plant(pks::PlantLimits", "plant (LaneOps::plant)"),
     ("twist_toward", "command (twist_toward, goal_model_command)"),

@@ -45,30 +45,40 @@ template <class T>
   return lanes::select(n <= m, full, part);
 }
 
-// One joint of plant_step_closed for T a double or a V: the commanded velocity qc, the joint's
-// limits, n substeps of d seconds (ad = accel * d); q and v updated in place. Every branch of the
-// model is a select (a double's is a branch), the same operations for both.
-template <class T>
-[[gnu::always_inline]] inline void joint_step_closed(T qc, double vmax, double lower, double upper,
-                                                     bool bounded, long n, double d, double ad,
-                                                     T* q, T* v) {
+// The joints j0 .. j0+K-1 of plant_step_closed for T a double or a V: their commanded
+// velocities qc[0 .. K), the limits P (entries j0 .. j0+K-1), n substeps of d seconds (ad =
+// accel * d); q[0 .. K) and v[0 .. K) updated in place. Every branch of the model is a select (a double's is a branch), the same operations
+// for both. The joints are computed stage by stage, each stage for every joint before the next:
+// a joint's model is one long chain (two divisions, a truncation, the ramp sums, the clamps),
+// and with the joints one after another the out-of-order core held only about one joint's
+// chain at a time (docs/benchmarks.md, "The plant's joints side by side"). Each joint's values
+// are the same operations either way.
+template <class T, int K>
+[[gnu::always_inline]] inline void joints_step_closed(const T* qc, const PlantLimits& P, int j0,
+                                                      long n, double d, double ad, T* q, T* v) {
   using M = decltype(T{} < T{});
-  const T vc = lanes::select(qc < -vmax, lanes::splat<T>(-vmax),
-                             lanes::select(qc > vmax, lanes::splat<T>(vmax), qc));
-  const T v0 = *v;
-  T qj = *q;
   const T nd = lanes::splat<T>(static_cast<double>(n));
   const T n1 = nd + 1.0;
+  T vc[K], gap[K], md[K];
+  for (int k = 0; k < K; ++k) {  // bound: K joints
+    const double vmax = P.velocity[j0 + k];
+    vc[k] = lanes::select(qc[k] < -vmax, lanes::splat<T>(-vmax),
+                          lanes::select(qc[k] > vmax, lanes::splat<T>(vmax), qc[k]));
+    gap[k] = lanes::vabs(vc[k] - v[k]);
+    md[k] = gap[k] / ad;
+  }
   // Full acceleration substeps before the target is within one substep's change. The reference
   // takes the final partial step exactly onto vc, which ramp_sum models as the (m+1)-th value
   // being vc. Truncation = floor for gap >= 0 (no libm call); compared in double first so that a
   // huge ratio (a wild measured velocity) never reaches an out-of-range integer conversion.
-  const T gap = lanes::vabs(vc - v0);
-  const T md = gap / ad;
-  T m = lanes::select(md >= n1, n1, lanes::vtrunc(lanes::select(md >= n1, lanes::splat<T>(0.0), md)));
-  const M landed = (m > 0.0) & (m * ad >= gap);  // exactly divisible: step m lands on vc
-  m = lanes::select(landed, m - 1.0, m);
-  m = lanes::select(m > nd, nd, m);
+  T m[K];
+  for (int k = 0; k < K; ++k) {  // bound: K joints
+    T mk = lanes::select(md[k] >= n1, n1,
+                         lanes::vtrunc(lanes::select(md[k] >= n1, lanes::splat<T>(0.0), md[k])));
+    const M landed = (mk > 0.0) & (mk * ad >= gap[k]);  // exactly divisible: step m lands on vc
+    mk = lanes::select(landed, mk - 1.0, mk);
+    m[k] = lanes::select(mk > nd, nd, mk);
+  }
   // The velocity changes sign at most once; split the sum there so that each piece moves the
   // position monotonically (clamping a monotone piece once at its end is exact). i0: the first
   // substep whose velocity has the other sign (or is zero); the first piece is substeps
@@ -80,29 +90,41 @@ template <class T>
   // joint loop unrolled too) measured 2-3% slower. The selects give each lane its value either
   // way.)
   constexpr bool kAlways = lanes::width<T>() >= 8;
-  const M flips = (v0 != 0.0) & (vc != 0.0) & ((v0 > 0.0) ^ (vc > 0.0));
-  T split = nd;  // substeps in the first piece
-  if (kAlways || lanes::any(flips)) {
-    const T r0 = lanes::vabs(v0) / ad;
-    T i0 = lanes::select(r0 >= n1, n1, lanes::vtrunc(lanes::select(r0 >= n1, lanes::splat<T>(0.0), r0)));
-    i0 = lanes::select(i0 < r0, i0 + 1.0, i0);  // ceil, no libm
-    i0 = lanes::select(i0 > m + 1.0, m + 1.0, i0);
-    split = lanes::select(flips, lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
+  M flips[K];
+  T r0[K], split[K];
+  for (int k = 0; k < K; ++k) {  // bound: K joints
+    flips[k] = (v[k] != 0.0) & (vc[k] != 0.0) & ((v[k] > 0.0) ^ (vc[k] > 0.0));
+    if (kAlways || lanes::any(flips[k])) r0[k] = lanes::vabs(v[k]) / ad;
   }
-  const T lo = lanes::splat<T>(lower), hi = lanes::splat<T>(upper);
-  const T rs_split = ramp_sum(v0, vc, ad, m, split);
-  qj += d * rs_split;
-  if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
-  const M second = split < nd;
-  if (kAlways || lanes::any(second)) {
-    T q2 = qj + d * (ramp_sum(v0, vc, ad, m, nd) - rs_split);
-    if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
-    qj = lanes::select(second, q2, qj);
+  for (int k = 0; k < K; ++k) {  // bound: K joints
+    split[k] = nd;  // substeps in the first piece
+    if (kAlways || lanes::any(flips[k])) {
+      T i0 = lanes::select(r0[k] >= n1, n1,
+                           lanes::vtrunc(lanes::select(r0[k] >= n1, lanes::splat<T>(0.0), r0[k])));
+      i0 = lanes::select(i0 < r0[k], i0 + 1.0, i0);  // ceil, no libm
+      i0 = lanes::select(i0 > m[k] + 1.0, m[k] + 1.0, i0);
+      split[k] = lanes::select(flips[k], lanes::select(i0 - 1.0 < nd, i0 - 1.0, nd), nd);
+    }
   }
-  if (!bounded) qj = lanes::wrap_angle(qj);
-  const T s = lanes::select(vc >= v0, lanes::splat<T>(1.0), lanes::splat<T>(-1.0));
-  *q = qj;
-  *v = lanes::select(nd <= m, v0 + s * ad * nd, vc);
+  for (int k = 0; k < K; ++k) {  // bound: K joints
+    const bool bounded = P.types[j0 + k] != JointType::kContinuous;
+    const T v0 = v[k];
+    T qj = q[k];
+    const T lo = lanes::splat<T>(P.lower[j0 + k]), hi = lanes::splat<T>(P.upper[j0 + k]);
+    const T rs_split = ramp_sum(v0, vc[k], ad, m[k], split[k]);
+    qj += d * rs_split;
+    if (bounded) qj = lanes::select(qj < lo, lo, lanes::select(qj > hi, hi, qj));
+    const M second = split[k] < nd;
+    if (kAlways || lanes::any(second)) {
+      T q2 = qj + d * (ramp_sum(v0, vc[k], ad, m[k], nd) - rs_split);
+      if (bounded) q2 = lanes::select(q2 < lo, lo, lanes::select(q2 > hi, hi, q2));
+      qj = lanes::select(second, q2, qj);
+    }
+    if (!bounded) qj = lanes::wrap_angle(qj);
+    const T s = lanes::select(vc[k] >= v0, lanes::splat<T>(1.0), lanes::splat<T>(-1.0));
+    q[k] = qj;
+    v[k] = lanes::select(nd <= m[k], v0 + s * ad * nd, vc[k]);
+  }
 }
 
 }  // namespace plant_detail
@@ -148,18 +170,19 @@ void plant_step_substeps(const PlantLimits& L, const VecN<N>& qdot_cmd, double d
   }
 }
 
-// Closed form of the same discrete model, O(N): plant_detail::joint_step_closed per joint (the
+// Closed form of the same discrete model, O(N): plant_detail::joints_step_closed (the
 // rollout lanes' LaneOps::plant too), for a duration's substeps S (plant_substeps_of).
 template <int N>
 void plant_step_closed(const PlantLimits& L, const PlantSubsteps& S, const VecN<N>& qdot_cmd,
                        VecN<N>* q, VecN<N>* v) {
-  for (int j = 0; j < N; ++j) {  // bound: N joints
-    double qj = (*q)(j), vj = (*v)(j);
-    plant_detail::joint_step_closed<double>(qdot_cmd(j), L.velocity[j], L.lower[j], L.upper[j],
-                                            L.types[j] != JointType::kContinuous, S.n, S.d,
-                                            S.ad, &qj, &vj);
-    (*q)(j) = qj;
-    (*v)(j) = vj;
+  // All joints side by side where the core runs out of order (x86-64, AArch64; docs/
+  // benchmarks.md, "The plant's joints side by side"); one joint at a time on an in-order core
+  // (the Cortex-M7), where the side-by-side form's stages cost instructions and gain nothing
+  // (make embedded).
+  constexpr int K = lanes::kAvailable ? N : 1;
+  for (int j0 = 0; j0 < N; j0 += K) {  // bound: N / K
+    plant_detail::joints_step_closed<double, K>(qdot_cmd.data() + j0, L, j0, S.n, S.d, S.ad,
+                                                q->data() + j0, v->data() + j0);
   }
 }
 template <int N>

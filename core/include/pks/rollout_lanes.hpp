@@ -15,7 +15,7 @@
 // definition for a double and for lanes"): the goal model's command (twist_toward,
 // rotation_log, goal_model_command), the LDL^T and its substitution, eq. 10
 // (ldl6_solve_with_nullspace), the damping rule, the angle reduction, the plant
-// (plant_detail::joint_step_closed), the J J^T and the whole reward (transition_reward<T>).
+// (plant_detail::joints_step_closed), the J J^T and the whole reward (transition_reward<T>).
 // Eigen's fixed-size products and norms sum in halves (lanes::Halves); the hand-written loops
 // of PseudoInverse sum in order. Branches become selects; the one branch taken too rarely to
 // be worth a select (rotation_log near pi) runs the scalar function for the lanes that need it.
@@ -63,19 +63,21 @@ struct LaneOps {
     *ok_out = ok;
   }
 
-  // plant_step_closed on every lane (the one definition, plant_detail::joint_step_closed): from
+  // plant_step_closed on every lane (the one definition, plant_detail::joints_step_closed): from
   // (q, v) into (q_out, v_out), which may be the same arrays, for the substeps S of one step
   // (plant_substeps_of).
   static void plant(const PlantLimits& P, const PlantSubsteps& S, const V* qdot,
                     const double (*q)[W], const double (*v)[W], double (*q_out)[W],
                     double (*v_out)[W]) {
+    V qj[N], vj[N];
     for (int j = 0; j < N; ++j) {  // bound: N joints
-      V qj = lanes::load(q[j]), vj = lanes::load(v[j]);
-      plant_detail::joint_step_closed<V>(qdot[j], P.velocity[j], P.lower[j], P.upper[j],
-                                         P.types[j] != JointType::kContinuous, S.n, S.d, S.ad,
-                                         &qj, &vj);
-      lanes::store(q_out[j], qj);
-      lanes::store(v_out[j], vj);
+      qj[j] = lanes::load(q[j]);
+      vj[j] = lanes::load(v[j]);
+    }
+    plant_detail::joints_step_closed<V, N>(qdot, P, 0, S.n, S.d, S.ad, qj, vj);
+    for (int j = 0; j < N; ++j) {  // bound: N joints
+      lanes::store(q_out[j], qj[j]);
+      lanes::store(v_out[j], vj[j]);
     }
   }
 
