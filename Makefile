@@ -41,7 +41,7 @@ FUZZ_COV_BUILD ?= build/clang-cov
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile profile-build profile-count bench-levers bench-original \
+.PHONY: all deps configure build test test-release test-asan test-fuzz fuzz fuzz-coverage install demo study profile profile-build profile-count bench-levers bench-ab bench-original \
 	study-sensitivity \
 	bench clean regen config-doc \
 	can-test can-demo embedded tune ros-demo ros-jitter study-golden
@@ -219,6 +219,15 @@ bench: build
 bench-levers:
 	@tools/deps.sh build study bench
 	tools/bench-core/levers.sh
+
+# Two commits' search alternated on one core (docs/benchmarks.md, tools/bench-core/ab.sh):
+# make bench-ab A=REV B=REV [PAIRS=10] [VARIANT=avx512].
+PAIRS ?= 10
+VARIANT ?= avx512
+bench-ab:
+	@[ -n "$(A)" ] && [ -n "$(B)" ] || { echo "make bench-ab A=REV B=REV [PAIRS=N] [VARIANT=baseline|avx2|avx512]"; exit 2; }
+	@tools/deps.sh build study
+	tools/bench-core/ab.sh $(A) $(B) $(PAIRS) $(VARIANT)
 
 bench-original: build
 	@[ -n "$(ORIGINAL)$(ORIGINAL_KCT)" ] || { echo "make bench-original ORIGINAL=DIR [ORIGINAL_KCT=DIR2]: DIR a checkout of https://github.com/hri-ironlab/ros-predikcs, DIR2 of https://github.com/hri-ironlab/predikct"; exit 2; }
