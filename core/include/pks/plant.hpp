@@ -47,12 +47,13 @@ template <class T>
 
 // The joints j0 .. j0+K-1 of plant_step_closed for T a double or a V: their commanded
 // velocities qc[0 .. K), the limits P (entries j0 .. j0+K-1), n substeps of d seconds (ad =
-// accel * d); q[0 .. K) and v[0 .. K) updated in place. Every branch of the model is a select (a double's is a branch), the same operations
-// for both. The joints are computed stage by stage, each stage for every joint before the next:
-// a joint's model is one long chain (two divisions, a truncation, the ramp sums, the clamps),
-// and with the joints one after another the out-of-order core held only about one joint's
-// chain at a time (docs/benchmarks.md, "The plant's joints side by side"). Each joint's values
-// are the same operations either way.
+// accel * d); q[0 .. K) and v[0 .. K) updated in place (qc is read before any is written, so it
+// may be either). Every branch of the model is a select (a double's is a branch), the same
+// operations for both. The joints are computed stage by stage, each stage for every joint
+// before the next: a joint's model is one long chain (two divisions, a truncation, the ramp
+// sums, the clamps), and with the joints one after another the out-of-order core held only
+// about one joint's chain at a time (docs/benchmarks.md, "The plant's joints side by side").
+// Each joint's values are the same operations either way.
 template <class T, int K>
 [[gnu::always_inline]] inline void joints_step_closed(const T* qc, const PlantLimits& P, int j0,
                                                       long n, double d, double ad, T* q, T* v) {
