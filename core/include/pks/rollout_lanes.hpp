@@ -23,8 +23,8 @@
 // Cost: kLanes rollouts of L steps side by side, every part in lanes (atan2 and log too:
 // lanes::vatan2, lanes::vlog); the search's rate against one rollout at a time is in
 // docs/benchmarks.md (make bench).
-// Memory: this object, ~(13 L + 2 L N + 9 N + 73) * kLanes doubles and 6 L ints (L =
-// MaxSteps); nothing else, nothing allocated.
+// Memory: this object, ~(13 L + 2 L N + 9 N + 73) * kLanes doubles, 6 L ints and 6 L kLanes
+// 16-bit indices (L = MaxSteps); nothing else, nothing allocated.
 #pragma once
 
 #include <cmath>
@@ -99,13 +99,15 @@ struct LaneOps {
     using C = Rng::NormalCoefficients;
     return (u < C::p_low) | (u > 1.0 - C::p_low);
   }
-  static V with_tail(V u, V x) {
+  static V with_tail(V u, V x) { return lanes::select(tail_of(u), tail_value(u), x); }
+  // The tail formula's value in every lane (in a central lane it runs on log(0.5 .. 1), harmless
+  // and discarded by the caller).
+  static V tail_value(V u) {
     using C = Rng::NormalCoefficients;
     const Mask lo = u < C::p_low;
-    // In the central lanes the tail formula runs on log(0.5 .. 1), harmless and discarded.
     const V t = lanes::vsqrt(-2.0 * lanes::vlog(lanes::select(lo, u, 1.0 - u)));
     const V xt = C::tail(t);
-    return lanes::select(tail_of(u), lanes::select(lo, xt, -xt), x);
+    return lanes::select(lo, xt, -xt);
   }
 
   // Rng::normal_from_bits of count raw rng words into out[0 .. count): kLanes draws at a time
@@ -179,19 +181,41 @@ class RolloutLanes {
     for (int i = 0; i < 4; ++i) __builtin_memcpy(&s[i], st[i], sizeof s[i]);  // bound: 4 words
     // First every vector's central values, listing the vectors with a tail lane (and their u)
     // without a branch: a third of them have one at 8 lanes, unpredictably, and the branch's
-    // misses cost more than the list (docs/benchmarks.md). Then the tails of the listed ones.
+    // misses cost more than the list (docs/benchmarks.md).
     int n = 0;
     for (int k = 0; k < count; ++k) {  // bound: 6 MaxSteps
       const lanes::UMask w = Rng::advance(s);
       const V u = Ops::uniform_of(reinterpret_cast<Mask>(w));
       lanes::store(normal[k], Rng::NormalCoefficients::central(u));
-      lanes::store(tail_u_[n], u);
+      lanes::store(tail_u_ + n * W, u);
       tail_k_[n] = k;
       n += lanes::bits(Ops::tail_of(u)) != 0u ? 1 : 0;
     }
+    // Then the listed vectors' tail lanes packed into tail_u_'s front (in place: lane c of the
+    // packed list is written only after the lanes it overwrites are read), kLanes of them per
+    // vector of the tail formula, each value stored back into its lane: a listed vector has
+    // ~1.2 tail lanes of 8, so this computes ~1/6 of the tail formulas that one per listed
+    // vector would (docs/benchmarks.md, "The normals' tails packed"). Each tail lane gets the
+    // same operations, so the same bits.
+    int c = 0;
     for (int i = 0; i < n; ++i) {  // bound: 6 MaxSteps
-      double* p = normal[tail_k_[i]];
-      lanes::store(p, Ops::with_tail(lanes::load(tail_u_[i]), lanes::load(p)));
+      const unsigned b = lanes::bits(Ops::tail_of(lanes::load(tail_u_ + i * W)));
+      const int k = tail_k_[i];
+      for (int l = 0; l < W; ++l) {  // bound: kLanes (without a branch: c moves on a tail lane)
+        tail_u_[c] = tail_u_[i * W + l];
+        tail_at_[c] = static_cast<std::uint16_t>(k * W + l);
+        c += static_cast<int>((b >> l) & 1u);
+      }
+    }
+    // A last partial vector reads entries past c: u's of this call, so valid inputs, discarded.
+    for (int g = 0; g < c; g += W) {  // bound: 6 MaxSteps
+      double x[W];
+      lanes::store(x, Ops::tail_value(lanes::load(tail_u_ + g)));
+      const int e = c - g < W ? c - g : W;
+      for (int i = 0; i < e; ++i) {  // bound: kLanes
+        const int at = tail_at_[g + i];
+        normal[at / W][at % W] = x[i];
+      }
     }
   }
 
@@ -330,9 +354,12 @@ class RolloutLanes {
   alignas(lanes::kAlign) double target_[N][W];  // each lane's arm target
   alignas(lanes::kAlign) double gp_[3][W];  // each lane's goal pose
   alignas(lanes::kAlign) double gR_[9][W];
-  // normals_from_rng's list of the vectors with a tail lane: their u and their draw index.
-  alignas(lanes::kAlign) double tail_u_[6 * MaxSteps][W];
+  // normals_from_rng's list of the vectors with a tail lane (their u, kLanes doubles each, and
+  // their draw index), then of the tail lanes packed (u, and draw * kLanes + lane).
+  alignas(lanes::kAlign) double tail_u_[6 * MaxSteps * W];
   int tail_k_[6 * MaxSteps];
+  std::uint16_t tail_at_[6 * MaxSteps * W];
+  static_assert(6 * MaxSteps * W <= 65536, "tail_at_ holds draw * kLanes + lane");
   Setup S_;
   PlantSubsteps sub_ = {1, 0.0, 0.0};  // S_'s plant substeps (begin)
 };
