@@ -54,13 +54,14 @@ struct LaneOps {
     gram6<N, V>(J, A);
     for (int r = 0; r < 6; ++r) A[r][r] += damping2;  // bound: 6 rows
     const Mask ok = ldl6(A, L, d, inv_d);
+    *ok_out = ok;
+    if (lanes::bits(ok) == (1u << W) - 1u) return;  // every lane positive (nearly always)
     const V zero = lanes::splat(0.0);
     for (int r = 0; r < 6; ++r) {  // bound: 6
       d[r] = lanes::select(ok, d[r], zero);
       inv_d[r] = lanes::select(ok, inv_d[r], zero);
       for (int k = 0; k < r; ++k) L[r][k] = lanes::select(ok, L[r][k], zero);  // bound: r
     }
-    *ok_out = ok;
   }
 
   // plant_step_closed on every lane (the one definition, plant_detail::joints_step_closed): from
