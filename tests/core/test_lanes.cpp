@@ -318,6 +318,19 @@ void test_lane_helpers(void** state) {
       math::sincos(x[l], &ss, &cc);
       bad += !same(sn[l], ss) + !same(cs[l], cc);
     }
+    // pack: the set lanes in order (into memory the vector came from, as normals_from_rng does).
+    const unsigned b = static_cast<unsigned>(g()) & ((1u << W) - 1u);
+    double buf[2 * W];
+    std::uint16_t idx[W];
+    for (int l = 0; l < W; ++l) buf[W / 2 + l] = y[l];
+    const int c = lanes::pack(b, lanes::load(buf + W / 2), 100 * it % 60000, buf, idx);
+    int e = 0;
+    for (int l = 0; l < W; ++l) {
+      if (!((b >> l) & 1u)) continue;
+      bad += !same(buf[e], y[l]) + (idx[e] != 100 * it % 60000 + l);
+      ++e;
+    }
+    bad += c != e;
   }
   std::printf("lane helpers vs scalar: %ld differing values\n", bad);
   assert_int_equal(bad, 0);

@@ -16,8 +16,8 @@
 
 #include <cmath>
 #include <cstdint>
-#if defined(__AVX512DQ__) || defined(__AVX2__)
-#include <immintrin.h>  // the compiler's intrinsics (freestanding), for bits() and vtrunc() only
+#if defined(__AVX512F__) || defined(__AVX2__)
+#include <immintrin.h>  // the compiler's intrinsics (freestanding), for bits(), vtrunc(), pack()
 #endif
 
 #include "pks/math.hpp"
@@ -231,6 +231,33 @@ inline unsigned bits(Mask m) {
   unsigned b = 0;
   for (int l = 0; l < kLanes; ++l) b |= (m[l] != 0 ? 1u : 0u) << l;  // bound: kLanes
   return b;
+#endif
+}
+
+// The lanes of x set in b (lane l = bit l) packed, in lane order, to out[0 .. popcount(b)), and
+// base + l for each of them to at[0 .. popcount(b)); returns popcount(b). Writes kLanes entries
+// of each array (the rest are scratch), so both need kLanes of room; out may overlap the memory
+// x was loaded from. AVX-512: two compressions in registers (not vcompresspd to memory, which
+// Zen 4 microcodes); elsewhere a loop without a branch.
+inline int pack(unsigned b, V x, int base, double* out, std::uint16_t* at) {
+#if defined(__AVX512F__)
+  static_assert(kLanes == 8, "an AVX-512 V is 8 doubles");
+  const __mmask8 k = static_cast<__mmask8>(b);
+  _mm512_storeu_pd(out, _mm512_maskz_compress_pd(k, reinterpret_cast<__m512d>(x)));
+  const __m512i l =
+      _mm512_add_epi64(_mm512_set1_epi64(base), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0));
+  // (maskz with every lane: the unmasked conversion leaves GCC 12 an undefined operand to warn of)
+  const __m128i l16 = _mm512_maskz_cvtepi64_epi16(0xff, _mm512_maskz_compress_epi64(k, l));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(at), l16);
+  return __builtin_popcount(b);
+#else
+  int c = 0;
+  for (int l = 0; l < kLanes; ++l) {  // bound: kLanes (c moves on a set lane)
+    out[c] = x[l];
+    at[c] = static_cast<std::uint16_t>(base + l);
+    c += static_cast<int>((b >> l) & 1u);
+  }
+  return c;
 #endif
 }
 

@@ -192,21 +192,16 @@ class RolloutLanes {
       tail_k_[n] = k;
       n += lanes::bits(Ops::tail_of(u)) != 0u ? 1 : 0;
     }
-    // Then the listed vectors' tail lanes packed into tail_u_'s front (in place: lane c of the
-    // packed list is written only after the lanes it overwrites are read), kLanes of them per
-    // vector of the tail formula, each value stored back into its lane: a listed vector has
-    // ~1.2 tail lanes of 8, so this computes ~1/6 of the tail formulas that one per listed
-    // vector would (docs/benchmarks.md, "The normals' tails packed"). Each tail lane gets the
-    // same operations, so the same bits.
+    // Then the listed vectors' tail lanes packed into tail_u_'s front (in place: vector i's
+    // lanes go to c <= i kLanes, over lanes already read), kLanes of them per vector of the tail
+    // formula, each value stored back into its lane: a listed vector has ~1.2 tail lanes of 8,
+    // so this computes ~1/6 of the tail formulas that one per listed vector would
+    // (docs/benchmarks.md, "The normals' tails packed"). Each tail lane gets the same
+    // operations, so the same bits.
     int c = 0;
     for (int i = 0; i < n; ++i) {  // bound: 6 MaxSteps
-      const unsigned b = lanes::bits(Ops::tail_of(lanes::load(tail_u_ + i * W)));
-      const int k = tail_k_[i];
-      for (int l = 0; l < W; ++l) {  // bound: kLanes (without a branch: c moves on a tail lane)
-        tail_u_[c] = tail_u_[i * W + l];
-        tail_at_[c] = static_cast<std::uint16_t>(k * W + l);
-        c += static_cast<int>((b >> l) & 1u);
-      }
+      const V u = lanes::load(tail_u_ + i * W);
+      c += lanes::pack(lanes::bits(Ops::tail_of(u)), u, tail_k_[i] * W, tail_u_ + c, tail_at_ + c);
     }
     // A last partial vector reads entries past c: u's of this call, so valid inputs, discarded.
     for (int g = 0; g < c; g += W) {  // bound: 6 MaxSteps
