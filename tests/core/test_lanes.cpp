@@ -372,6 +372,10 @@ void test_lane_normals_and_log(void** state) {
     const lanes::V lg = lanes::vlog(lanes::load(x));
     for (int l = 0; l < lanes::kLanes; ++l) bad += !same(lg[l], math::log(x[l]));
   }
+  // The tail formula on the zeros that AVX-512's pack leaves past the packed lanes (computed,
+  // then discarded, by normals_from_rng): finite.
+  const lanes::V tz = LaneOps<N>::tail_value(lanes::splat(0.0));
+  for (int l = 0; l < lanes::kLanes; ++l) bad += !std::isfinite(tz[l]);
   std::printf("lane normals and log vs scalar: %ld differing values\n", bad);
   assert_int_equal(bad, 0);
 }

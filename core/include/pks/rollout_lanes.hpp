@@ -203,7 +203,8 @@ class RolloutLanes {
       const V u = lanes::load(tail_u_ + i * W);
       c += lanes::pack(lanes::bits(Ops::tail_of(u)), u, tail_k_[i] * W, tail_u_ + c, tail_at_ + c);
     }
-    // A last partial vector reads entries past c: u's of this call, so valid inputs, discarded.
+    // A last partial vector reads entries past c: u's of this call or the zeros AVX-512's pack
+    // leaves; the formula is finite on both (log(0) is -1023 log 2 here), and they are discarded.
     for (int g = 0; g < c; g += W) {  // bound: 6 MaxSteps
       double x[W];
       lanes::store(x, Ops::tail_value(lanes::load(tail_u_ + g)));
