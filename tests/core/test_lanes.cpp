@@ -287,6 +287,7 @@ void test_lane_helpers(void** state) {
       x[l] = wide(g) * (it % 3 == 0 ? 1e-3 : 1.0);
       y[l] = wide(g);
     }
+    if (it % 7 == 1) x[1] = wide(g) * 1.2e4;  // sincos's reduction at large k, either sign, and past its range
     if (it % 97 == 0) x[2] = kPi;  // the range test's edges
     if (it % 89 == 0) x[3] = -kPi;
     // atan2's special cases: signed zeros, ratios beyond 2^60 either way, the interval edges.

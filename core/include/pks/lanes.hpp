@@ -213,14 +213,6 @@ inline T vlog(T x) {
   return math::detail::log_reduced(m - 1.0, __builtin_convertvector(k, T));
 }
 
-template <class T>
-inline void vsincos(T x, T* s, T* c) {  // math::sincos per lane, through sincos_n
-  double xs[kLanes], ss[kLanes], cs[kLanes];
-  store(xs, x);
-  math::sincos_n<kLanes>(xs, ss, cs);
-  *s = load<T>(ss);
-  *c = load<T>(cs);
-}
 // Lanes where the mask is set, as bits (lane l = bit l).
 inline unsigned bits(Mask m) {
 #if defined(__AVX512DQ__)
@@ -278,6 +270,33 @@ inline bool lane_set(Mask m, int l) { return m[l] != 0; }
 // some lanes need.
 inline bool any(bool m) { return m; }
 inline bool any(Mask m) { return bits(m) != 0u; }
+
+// math::sincos per lane: its reduction and polynomials (math::detail) side by side, the
+// quadrant from the shifted value's low bits (math::detail::shifted), the quadrant's signs and
+// swaps as selects; lanes beyond the reduction's range (and NaN) take std::sin/std::cos, as the
+// scalar code does. (Through sincos_n on an array, g++ split the reduction into two halves of
+// a register and the stores of the halves stalled the whole-register loads after them: the
+// reward's rotation_exp, docs/benchmarks.md.)
+template <class T>
+inline void vsincos(T x, T* s, T* c) {
+  namespace d = math::detail;
+  const T t = d::shifted(x);
+  const T r = d::reduce_by(x, t - d::kMagic);
+  const Mask q = reinterpret_cast<Mask>(t);
+  const T sr = d::ksin(r), cr = d::kcos(r);
+  const Mask odd = (q & 1) != 0;
+  const T a = select(odd, cr, sr), b = select(odd, sr, cr);
+  *s = select((q & 2) != 0, -a, a);
+  *c = select(((q + 1) & 2) != 0, -b, b);
+  const Mask far = mask_not(vabs(x) < d::kLimit);
+  if (any(far)) {
+    for (int l = 0; l < kLanes; ++l) {  // bound: kLanes
+      if (far[l] == 0) continue;
+      (*s)[l] = std::sin(x[l]);
+      (*c)[l] = std::cos(x[l]);
+    }
+  }
+}
 
 // wrap_angle()'s reduction to [-pi, pi] without its range test, for T a double or a V: inside
 // [-pi, pi] it returns x itself or, at +-pi, -+pi. The one definition of the reduction: the

@@ -37,20 +37,34 @@ constexpr double kC1 = 4.16666666666666019037e-02, kC2 = -1.38888888888741095749
                  kC5 = 2.08757232129817482790e-09, kC6 = -1.13596475577881948265e-11;
 constexpr double kLimit = 4.0e5;
 
-inline double reduce(double x, int* quadrant) {
-  // Round to nearest by the 1.5 * 2^52 trick: exact in round-to-nearest mode for |x| < 2^51,
-  // and no libm floor() call on targets without a rounding instruction.
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
-  const double k = (x * kTwoOverPi + kMagic) - kMagic;
-  *quadrant = static_cast<int>(static_cast<long>(k) & 3);
+// Round to nearest by the 1.5 * 2^52 trick: exact in round-to-nearest mode for |x| < 2^51,
+// and no libm floor() call on targets without a rounding instruction. shifted(x) is
+// x * 2/pi + 1.5 * 2^52: its value less kMagic is k = round(x * 2/pi), and for |x| < kLimit
+// its low mantissa bits are 2^51 + k, so its two lowest bits are k mod 4 (the lanes read the
+// quadrant there; a double converts k). T a double or a lane vector (lanes::vsincos), one
+// definition of the reduction and the polynomials.
+constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+template <class T>
+inline T shifted(T x) {
+  return x * kTwoOverPi + kMagic;
+}
+template <class T>
+inline T reduce_by(T x, T k) {
   return ((x - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
 }
-inline double ksin(double r) {
-  const double z = r * r;
+inline double reduce(double x, int* quadrant) {
+  const double k = shifted(x) - kMagic;
+  *quadrant = static_cast<int>(static_cast<long>(k) & 3);
+  return reduce_by(x, k);
+}
+template <class T>
+inline T ksin(T r) {
+  const T z = r * r;
   return r + r * z * (kS1 + z * (kS2 + z * (kS3 + z * (kS4 + z * (kS5 + z * kS6)))));
 }
-inline double kcos(double r) {
-  const double z = r * r;
+template <class T>
+inline T kcos(T r) {
+  const T z = r * r;
   return 1.0 - 0.5 * z + z * z * (kC1 + z * (kC2 + z * (kC3 + z * (kC4 + z * (kC5 + z * kC6)))));
 }
 }  // namespace detail
