@@ -679,7 +679,9 @@ class PrediKCS {
       D->closest = best_target_;
       D->closest_d = HUGE_VAL;
     }
-    for (int j = 0; j < N; ++j) (*x)(j) = best_target_(j) + sigma_[j] * rng->normal();  // bound: N
+    double z[N];  // the try's N normals in draw order
+    normal_draws<N, Profile::kRolloutLanes>(rng, z);
+    for (int j = 0; j < N; ++j) (*x)(j) = best_target_(j) + sigma_[j] * z[j];  // bound: N
     *x = clamp_target(*x);
     if (in_best_cell(*x)) {
       D->active = false;

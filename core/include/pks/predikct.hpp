@@ -335,15 +335,8 @@ class PrediKCT {
       *z = s.z;
       return;
     }
-    // N normals in draw order (with lanes side by side, LaneOps::normals: the same values).
-    double n[N];
-    if constexpr (Profile::kRolloutLanes) {
-      std::uint64_t bits[N];
-      for (int j = 0; j < N; ++j) bits[j] = rng->next_u64();  // bound: N joints
-      LaneOps<N>::normals(bits, N, n);
-    } else {
-      for (int j = 0; j < N; ++j) n[j] = rng->normal();  // bound: N joints
-    }
+    double n[N];  // N normals in draw order
+    normal_draws<N, Profile::kRolloutLanes>(rng, n);
     for (int j = 0; j < N; ++j) {  // bound: N joints (eqs. 3-4)
       const double mean = 0.5 * (s.z(j) + s.grad(j));
       const double d = s.z(j) - s.grad(j);

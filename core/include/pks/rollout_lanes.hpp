@@ -133,6 +133,21 @@ struct LaneOps {
   }
 };
 
+// N normal draws of *rng into out[0 .. N): Rng::normal() N times, the same words and values;
+// with Lanes (a profile with rollout lanes, on a target where they pay) kLanes of them side by
+// side (LaneOps::normals), one division and no branch per draw. VOO's Gaussian tries and
+// PrediKCT's z draws.
+template <int N, bool Lanes>
+inline void normal_draws(Rng* rng, double* out) {
+  if constexpr (Lanes && lanes::kPays) {
+    std::uint64_t bits[N];
+    for (int j = 0; j < N; ++j) bits[j] = rng->next_u64();  // bound: N
+    LaneOps<N>::normals(bits, N, out);
+  } else {
+    for (int j = 0; j < N; ++j) out[j] = rng->normal();  // bound: N
+  }
+}
+
 // What a batch of rollout lanes starts from (RolloutLanes::begin): the start state, each lane's
 // arm target and goal, and the search's parameters.
 template <int N>
