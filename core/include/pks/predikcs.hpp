@@ -679,9 +679,8 @@ class PrediKCS {
       D->closest = best_target_;
       D->closest_d = HUGE_VAL;
     }
-    double z[N];  // the try's N normals in draw order
-    normal_draws<N, Profile::kRolloutLanes>(rng, z);
-    for (int j = 0; j < N; ++j) (*x)(j) = best_target_(j) + sigma_[j] * z[j];  // bound: N
+    normal_draws<N, Profile::kRolloutLanes>(rng, x->data());  // the try's N normals, in order
+    for (int j = 0; j < N; ++j) (*x)(j) = best_target_(j) + sigma_[j] * (*x)(j);  // bound: N
     *x = clamp_target(*x);
     if (in_best_cell(*x)) {
       D->active = false;
